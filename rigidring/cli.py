@@ -1,0 +1,71 @@
+"""The ``rigidring`` command line: one program, one subcommand per job.
+
+Each package registers its own subcommands through a small ``_cli`` module that imports only
+``argparse`` at start-up; the heavy modules are imported inside the handlers, so that
+``rigidring --help`` is instant. A handler returns the process exit code:
+0 success, 2 bad input (a clear message on stderr), 1 any other failure.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import json
+import sys
+
+__all__ = ["main", "build_parser", "print_json", "fail"]
+
+# Packages whose ``_cli.register(subparsers)`` adds subcommands, in --help order.
+_PLUGINS = ("rigidring._cli", "identify._cli", "fe_backend._cli", "vehicle._cli")
+
+
+def print_json(obj) -> None:
+    """Print ``obj`` as JSON on stdout (NaN and inf are refused: they are not JSON)."""
+    json.dump(obj, sys.stdout, indent=2, allow_nan=False)
+    sys.stdout.write("\n")
+
+
+def fail(message: str, code: int = 2) -> int:
+    """Report bad input on stderr and return the exit code."""
+    print(f"rigidring: error: {message}", file=sys.stderr)
+    return code
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="rigidring",
+        description=(
+            "Tire and vehicle dynamics on soft soil: rigid-ring tire tables, identification "
+            "from test data, an explicit FE tire and SPH soil, and a MuJoCo tractor. "
+            "All inputs and outputs are SI unless a flag names another unit."
+        ),
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for name in _PLUGINS:
+        try:
+            module = importlib.import_module(name)
+        except ModuleNotFoundError as exc:
+            if exc.name != name:
+                raise
+            continue
+        module.register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "handler", None):
+        parser.print_help()
+        return 0
+    # Errors in user input are ValueErrors (UnitError, ParameterError, DataFileError, ...).
+    try:
+        return int(args.handler(args) or 0)
+    except (ValueError, FileNotFoundError, IsADirectoryError) as exc:
+        return fail(str(exc))
+    except KeyboardInterrupt:
+        return fail("interrupted", 130)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
