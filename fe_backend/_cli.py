@@ -1,4 +1,4 @@
-"""Registers the back end subcommands (fe ..., soil ...).
+"""Registers the back end subcommands (fe ..., soil ...)."""
 
 from __future__ import annotations
 

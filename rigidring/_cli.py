@@ -1,4 +1,4 @@
-"""Registers the rigidring package subcommands (demo, tables, tir, simulate, modes).
+"""Registers the rigidring package subcommands (demo, tables, tir, simulate, modes)."""
 
 from __future__ import annotations
 
