@@ -2,17 +2,10 @@
 
 from __future__ import annotations
 
-import importlib
+from rigidring.cli import register_parts
 
 _PARTS = ("fe_backend.tire._cli", "fe_backend.soil._cli")
 
 
 def register(sub) -> None:
-    for name in _PARTS:
-        try:
-            module = importlib.import_module(name)
-        except ModuleNotFoundError as exc:
-            if exc.name != name:
-                raise
-            continue
-        module.register(sub)
+    register_parts(sub, _PARTS)

@@ -3,17 +3,10 @@ predict, validate). Each part lives beside its code; this module only collects t
 
 from __future__ import annotations
 
-import importlib
+from rigidring.cli import register_parts
 
 _PARTS = ("identify._cli_identify", "identify._cli_audit", "identify.diagnose._cli")
 
 
 def register(sub) -> None:
-    for name in _PARTS:
-        try:
-            module = importlib.import_module(name)
-        except ModuleNotFoundError as exc:
-            if exc.name != name:
-                raise
-            continue
-        module.register(sub)
+    register_parts(sub, _PARTS)

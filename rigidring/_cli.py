@@ -2,17 +2,10 @@
 
 from __future__ import annotations
 
-import importlib
+from rigidring.cli import register_parts
 
 _PARTS = ("rigidring._cli_data", "rigidring._cli_model", "rigidring._cli_demo")
 
 
 def register(sub) -> None:
-    for name in _PARTS:
-        try:
-            module = importlib.import_module(name)
-        except ModuleNotFoundError as exc:
-            if exc.name != name:
-                raise
-            continue
-        module.register(sub)
+    register_parts(sub, _PARTS)

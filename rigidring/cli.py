@@ -13,7 +13,7 @@ import importlib
 import json
 import sys
 
-__all__ = ["main", "build_parser", "print_json", "fail"]
+__all__ = ["main", "build_parser", "print_json", "fail", "register_parts"]
 
 # Packages whose ``_cli.register(subparsers)`` adds subcommands, in --help order.
 _PLUGINS = ("rigidring._cli", "identify._cli", "fe_backend._cli", "vehicle._cli")
@@ -31,6 +31,19 @@ def fail(message: str, code: int = 2) -> int:
     return code
 
 
+def register_parts(sub, names) -> None:
+    """Call ``register(sub)`` of each module in ``names`` that exists (a part not yet written
+    is skipped; an import error inside an existing part is raised)."""
+    for name in names:
+        try:
+            module = importlib.import_module(name)
+        except ModuleNotFoundError as exc:
+            if exc.name is not None and (name == exc.name or name.startswith(exc.name + ".")):
+                continue
+            raise
+        module.register(sub)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="rigidring",
@@ -41,14 +54,7 @@ def build_parser() -> argparse.ArgumentParser:
         ),
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for name in _PLUGINS:
-        try:
-            module = importlib.import_module(name)
-        except ModuleNotFoundError as exc:
-            if exc.name != name:
-                raise
-            continue
-        module.register(sub)
+    register_parts(sub, _PLUGINS)
     return parser
 
 

@@ -2,17 +2,10 @@
 
 from __future__ import annotations
 
-import importlib
+from rigidring.cli import register_parts
 
 _PARTS = ("vehicle.studies._cli",)
 
 
 def register(sub) -> None:
-    for name in _PARTS:
-        try:
-            module = importlib.import_module(name)
-        except ModuleNotFoundError as exc:
-            if exc.name != name:
-                raise
-            continue
-        module.register(sub)
+    register_parts(sub, _PARTS)
