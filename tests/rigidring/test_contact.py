@@ -71,15 +71,15 @@ def test_relaxation_is_a_spring_at_standstill():
 
 def test_saturation_clamps_force_and_deflection():
     """|F| <= F_limit and the returned deflection is F/k (no wind-up)."""
-    F, u = saturated_tread_force(0.01, K_CX, 1000.0)
+    F, u = saturated_tread_force(0.02, K_CX, 1000.0)
     assert F == 1000.0 and u == pytest.approx(1000.0 / K_CX)
-    F, u = saturated_tread_force(-0.01, K_CX, 1000.0)
+    F, u = saturated_tread_force(-0.02, K_CX, 1000.0)
     assert F == -1000.0 and u == pytest.approx(-1000.0 / K_CX)
     F, u = saturated_tread_force(0.001, K_CX, 1e6)
     assert F == pytest.approx(K_CX * 0.001) and u == pytest.approx(0.001, rel=1e-14)
     # sliding: outward rate removed, inward rate kept
-    assert saturated_tread_rate(0.01, 0.5, K_CX, 1000.0) == 0.0
-    assert saturated_tread_rate(0.01, -0.5, K_CX, 1000.0) == -0.5
+    assert saturated_tread_rate(0.02, 0.5, K_CX, 1000.0) == 0.0
+    assert saturated_tread_rate(0.02, -0.5, K_CX, 1000.0) == -0.5
     assert saturated_tread_rate(0.001, 0.5, K_CX, 1e6) == 0.5
 
 
