@@ -119,6 +119,17 @@ SYMBOLS: dict[str, Symbol] = {
     "gamma_ss": Symbol("rad", "steady-state out-of-plane rotation"),
     "y_ss": Symbol("m", "steady-state lateral displacement"),
     "v_tr": Symbol("m_per_s", "tread speed"),
+    # the reference study's soil-test symbols (Sharifi 2020, Tables 6-5 to 6-17), as printed
+    "k_k_soil": Symbol("N_per_unit_slip", "longitudinal slip stiffness on soil (Table 6-6)"),
+    "k_cx_soil": Symbol("N_per_m", "longitudinal tread stiffness on soil (Table 6-6)"),
+    "c_cx_soil": Symbol("N_s_per_m", "longitudinal tread damping on soil, printed k_k_soil/v_tr "
+                        "(Table 6-6)"),
+    "2a_soil": Symbol("m", "projected contact length on soil (Table 6-6)"),
+    "R_e_soil": Symbol("m", "effective rolling radius on soil (Table 6-6)"),
+    "k_f_soil": Symbol("N_per_rad", "cornering stiffness on soil (Table 6-14)"),
+    "k_M_soil": Symbol("N_m_per_rad", "aligning-moment stiffness on soil (Table 6-15)"),
+    "sigma_soil": Symbol("m", "lateral relaxation length on soil (Table 6-16)"),
+    "RRC_soil": Symbol("1", "rolling resistance coefficient on soil, single pass (Table 6-17)"),
 }
 
 
