@@ -1,0 +1,269 @@
+"""Numba kernels of the 8-node hexahedron: total Lagrangian, one-point (uniform-gradient)
+integration, nearly incompressible Mooney-Rivlin rubber, Flanagan-Belytschko hourglass stiffness.
+
+Flat arrays only; the classes in ``fe_backend.tire`` own them. Node order of an element is the
+usual one: corners (xi, eta, zeta) = (-,-,-), (+,-,-), (+,+,-), (-,+,-), (-,-,+), (+,-,+),
+(+,+,+), (-,+,+).
+
+Strain energy per unit reference volume (decoupled, nearly incompressible Mooney-Rivlin)::
+
+    W = C10 (J^-2/3 I1 - 3) + C01 (J^-4/3 I2 - 3) + K/2 (J - 1)^2
+
+with ``C = F^T F``, ``I1 = tr C``, ``I2 = (I1^2 - tr C^2)/2``, ``J = det F``. The second
+Piola-Kirchhoff stress ``S = 2 dW/dC`` is::
+
+    S = 2 C10 J^-2/3 (I - I1/3 C^-1) + 2 C01 J^-4/3 (I1 I - C - 2/3 I2 C^-1) + K J (J-1) C^-1
+
+The uniform gradient ``B_a = (1/V0) int dN_a/dX dV`` (Flanagan and Belytschko 1981, eq. 14)
+makes ``sum_a x_a (x) B_a = F`` exact for every linear field, so the element passes the patch
+test; the hourglass base vectors ``gamma_alpha = (h_alpha - sum_i (h_alpha . X_i) B_i)/8`` are
+orthogonal to all linear fields, so rigid motions and uniform strains feel no hourglass force.
+The hourglass energy ``kappa/2 sum_alpha |q_alpha|^2`` with ``q_alpha = sum_a x_a gamma_alpha,a``
+is invariant under rigid rotations (``|R q| = |q|``).
+
+References
+----------
+Flanagan, D. P. and Belytschko, T. (1981). A uniform strain hexahedron and quadrilateral with
+orthogonal hourglass control. Int. J. Numer. Meth. Eng. 17, 679-706.
+Holzapfel, G. A. (2000). Nonlinear Solid Mechanics, Wiley, sec. 6.4-6.5 (decoupled
+Mooney-Rivlin).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._jit import njit_parallel, njit_serial, prange
+
+# Corner signs (xi, eta, zeta) of the 8 nodes.
+HEX_SIGNS = np.array(
+    [[-1, -1, -1], [1, -1, -1], [1, 1, -1], [-1, 1, -1],
+     [-1, -1, 1], [1, -1, 1], [1, 1, 1], [-1, 1, 1]], dtype=np.float64)
+
+# Hourglass base vectors h = (xi eta, eta zeta, zeta xi, xi eta zeta) at the nodes.
+HEX_HOURGLASS = np.array(
+    [[1, -1, 1, -1, 1, -1, 1, -1],
+     [1, 1, -1, -1, -1, -1, 1, 1],
+     [1, -1, -1, 1, -1, 1, 1, -1],
+     [-1, 1, -1, 1, 1, -1, 1, -1]], dtype=np.float64)
+
+_G = 1.0 / np.sqrt(3.0)
+
+
+@njit_serial
+def _hex_uniform_gradient(Xe, signs, B):
+    """Uniform gradient ``B`` (8, 3) (1/m) and volume (m^3) of one hexahedron with corner
+    coordinates ``Xe`` (8, 3), by 2x2x2 Gauss quadrature of ``dN/dX det J`` (exact: the
+    integrand is at most quadratic in each natural coordinate)."""
+    for a in range(8):
+        for i in range(3):
+            B[a, i] = 0.0
+    vol = 0.0
+    dN = np.empty((8, 3))
+    J = np.empty((3, 3))
+    for gx in range(2):
+        for gy in range(2):
+            for gz in range(2):
+                p = (2.0 * gx - 1.0) * _G, (2.0 * gy - 1.0) * _G, (2.0 * gz - 1.0) * _G
+                for a in range(8):
+                    sx, sy, sz = signs[a, 0], signs[a, 1], signs[a, 2]
+                    dN[a, 0] = 0.125 * sx * (1.0 + sy * p[1]) * (1.0 + sz * p[2])
+                    dN[a, 1] = 0.125 * sy * (1.0 + sx * p[0]) * (1.0 + sz * p[2])
+                    dN[a, 2] = 0.125 * sz * (1.0 + sx * p[0]) * (1.0 + sy * p[1])
+                # J[k, i] = d X_i / d xi_k
+                for k in range(3):
+                    for i in range(3):
+                        s = 0.0
+                        for a in range(8):
+                            s += dN[a, k] * Xe[a, i]
+                        J[k, i] = s
+                det = (J[0, 0] * (J[1, 1] * J[2, 2] - J[1, 2] * J[2, 1])
+                       - J[0, 1] * (J[1, 0] * J[2, 2] - J[1, 2] * J[2, 0])
+                       + J[0, 2] * (J[1, 0] * J[2, 1] - J[1, 1] * J[2, 0]))
+                vol += det
+                # dN/dX det J = dN/dxi . adj(J)^T  (cofactor matrix of J)
+                c00 = J[1, 1] * J[2, 2] - J[1, 2] * J[2, 1]
+                c01 = J[1, 2] * J[2, 0] - J[1, 0] * J[2, 2]
+                c02 = J[1, 0] * J[2, 1] - J[1, 1] * J[2, 0]
+                c10 = J[0, 2] * J[2, 1] - J[0, 1] * J[2, 2]
+                c11 = J[0, 0] * J[2, 2] - J[0, 2] * J[2, 0]
+                c12 = J[0, 1] * J[2, 0] - J[0, 0] * J[2, 1]
+                c20 = J[0, 1] * J[1, 2] - J[0, 2] * J[1, 1]
+                c21 = J[0, 2] * J[1, 0] - J[0, 0] * J[1, 2]
+                c22 = J[0, 0] * J[1, 1] - J[0, 1] * J[1, 0]
+                for a in range(8):
+                    B[a, 0] += dN[a, 0] * c00 + dN[a, 1] * c10 + dN[a, 2] * c20
+                    B[a, 1] += dN[a, 0] * c01 + dN[a, 1] * c11 + dN[a, 2] * c21
+                    B[a, 2] += dN[a, 0] * c02 + dN[a, 1] * c12 + dN[a, 2] * c22
+    for a in range(8):
+        for i in range(3):
+            B[a, i] /= vol
+    return vol
+
+
+@njit_parallel
+def hex_reference_geometry(X, conn, signs, hourglass, B, vol0, gamma):
+    """Reference-configuration data of every hexahedron.
+
+    Parameters
+    ----------
+    X : (n_nodes, 3) float64, m
+        Reference node coordinates.
+    conn : (n_hex, 8) int64
+        Element connectivity.
+    signs, hourglass : HEX_SIGNS, HEX_HOURGLASS
+    B : (n_hex, 8, 3) float64, 1/m (out)
+        Uniform gradient of the shape functions.
+    vol0 : (n_hex,) float64, m^3 (out)
+        Reference volume (negative if the element is inverted: the caller checks).
+    gamma : (n_hex, 4, 8) float64 (out)
+        Flanagan-Belytschko hourglass base vectors.
+    """
+    for e in prange(conn.shape[0]):
+        Xe = np.empty((8, 3))
+        for a in range(8):
+            for i in range(3):
+                Xe[a, i] = X[conn[e, a], i]
+        vol0[e] = _hex_uniform_gradient(Xe, signs, B[e])
+        for al in range(4):
+            hx0 = 0.0
+            hx1 = 0.0
+            hx2 = 0.0
+            for a in range(8):
+                hx0 += hourglass[al, a] * Xe[a, 0]
+                hx1 += hourglass[al, a] * Xe[a, 1]
+                hx2 += hourglass[al, a] * Xe[a, 2]
+            for a in range(8):
+                gamma[e, al, a] = 0.125 * (hourglass[al, a] - hx0 * B[e, a, 0]
+                                           - hx1 * B[e, a, 1] - hx2 * B[e, a, 2])
+
+
+@njit_serial
+def mooney_rivlin_pk2(F, C10, C01, K, S):
+    """Second Piola-Kirchhoff stress ``S`` (3, 3) (Pa, out) and strain energy density (J/m^3)
+    of the decoupled nearly incompressible Mooney-Rivlin solid at deformation gradient ``F``.
+
+    ``C10``, ``C01`` (Pa) are the Mooney-Rivlin constants, ``K`` (Pa) the bulk modulus.
+    Returns ``(W, J)``.
+    """
+    C = np.empty((3, 3))
+    for i in range(3):
+        for j in range(3):
+            C[i, j] = F[0, i] * F[0, j] + F[1, i] * F[1, j] + F[2, i] * F[2, j]
+    J = (F[0, 0] * (F[1, 1] * F[2, 2] - F[1, 2] * F[2, 1])
+         - F[0, 1] * (F[1, 0] * F[2, 2] - F[1, 2] * F[2, 0])
+         + F[0, 2] * (F[1, 0] * F[2, 1] - F[1, 1] * F[2, 0]))
+    I1 = C[0, 0] + C[1, 1] + C[2, 2]
+    trC2 = 0.0
+    for i in range(3):
+        for j in range(3):
+            trC2 += C[i, j] * C[j, i]
+    I2 = 0.5 * (I1 * I1 - trC2)
+    detC = J * J
+    # C^-1 from the adjugate
+    Ci00 = (C[1, 1] * C[2, 2] - C[1, 2] * C[2, 1]) / detC
+    Ci01 = (C[0, 2] * C[2, 1] - C[0, 1] * C[2, 2]) / detC
+    Ci02 = (C[0, 1] * C[1, 2] - C[0, 2] * C[1, 1]) / detC
+    Ci11 = (C[0, 0] * C[2, 2] - C[0, 2] * C[2, 0]) / detC
+    Ci12 = (C[0, 2] * C[1, 0] - C[0, 0] * C[1, 2]) / detC
+    Ci22 = (C[0, 0] * C[1, 1] - C[0, 1] * C[1, 0]) / detC
+    Cinv = np.empty((3, 3))
+    Cinv[0, 0] = Ci00
+    Cinv[0, 1] = Ci01
+    Cinv[0, 2] = Ci02
+    Cinv[1, 0] = Ci01
+    Cinv[1, 1] = Ci11
+    Cinv[1, 2] = Ci12
+    Cinv[2, 0] = Ci02
+    Cinv[2, 1] = Ci12
+    Cinv[2, 2] = Ci22
+    j23 = abs(J) ** (-2.0 / 3.0)
+    j43 = j23 * j23
+    a1 = 2.0 * C10 * j23
+    a2 = 2.0 * C01 * j43
+    vol = K * J * (J - 1.0)
+    for i in range(3):
+        for j in range(3):
+            d = 1.0 if i == j else 0.0
+            S[i, j] = (a1 * (d - I1 / 3.0 * Cinv[i, j])
+                       + a2 * (I1 * d - C[i, j] - 2.0 / 3.0 * I2 * Cinv[i, j])
+                       + vol * Cinv[i, j])
+    W = C10 * (j23 * I1 - 3.0) + C01 * (j43 * I2 - 3.0) + 0.5 * K * (J - 1.0) ** 2
+    return W, J
+
+
+@njit_parallel
+def hex_forces(x, conn, B, vol0, gamma, mat, C10, C01, K, kappa_hg, fe, energy, jac):
+    """Internal nodal forces of every hexahedron, per element (race-free: no scatter here).
+
+    Parameters
+    ----------
+    x : (n_nodes, 3) float64, m
+        Current node coordinates.
+    conn, B, vol0, gamma : from :func:`hex_reference_geometry`.
+    mat : (n_hex,) int64
+        Material index of each element into ``C10``, ``C01``, ``K`` (Pa).
+    kappa_hg : (n_hex,) float64, N/m
+        Hourglass stiffness of each element.
+    fe : (n_hex, 8, 3) float64, N (out)
+        Internal force on each element node (the force the element exerts is ``-fe``).
+    energy : (n_hex,) float64, J (out)
+        Strain energy plus hourglass energy of each element.
+    jac : (n_hex,) float64 (out)
+        Volume ratio ``J = det F`` at the element centre (``<= 0`` means inversion).
+    """
+    for e in prange(conn.shape[0]):
+        F = np.zeros((3, 3))
+        S = np.empty((3, 3))
+        xe = np.empty((8, 3))
+        for a in range(8):
+            n = conn[e, a]
+            for i in range(3):
+                xe[a, i] = x[n, i]
+        for a in range(8):
+            for i in range(3):
+                for j in range(3):
+                    F[i, j] += xe[a, i] * B[e, a, j]
+        m = mat[e]
+        W, J = mooney_rivlin_pk2(F, C10[m], C01[m], K[m], S)
+        jac[e] = J
+        V = vol0[e]
+        # P = F S (first Piola-Kirchhoff); f_a = V0 P B_a
+        P = np.empty((3, 3))
+        for i in range(3):
+            for j in range(3):
+                P[i, j] = F[i, 0] * S[0, j] + F[i, 1] * S[1, j] + F[i, 2] * S[2, j]
+        for a in range(8):
+            for i in range(3):
+                fe[e, a, i] = V * (P[i, 0] * B[e, a, 0] + P[i, 1] * B[e, a, 1]
+                                   + P[i, 2] * B[e, a, 2])
+        ehg = 0.0
+        k = kappa_hg[e]
+        for al in range(4):
+            q0 = 0.0
+            q1 = 0.0
+            q2 = 0.0
+            for a in range(8):
+                g = gamma[e, al, a]
+                q0 += xe[a, 0] * g
+                q1 += xe[a, 1] * g
+                q2 += xe[a, 2] * g
+            ehg += 0.5 * k * (q0 * q0 + q1 * q1 + q2 * q2)
+            for a in range(8):
+                g = gamma[e, al, a]
+                fe[e, a, 0] += k * q0 * g
+                fe[e, a, 1] += k * q1 * g
+                fe[e, a, 2] += k * q2 * g
+        energy[e] = W * V + ehg
+
+
+@njit_parallel
+def hex_deformation_gradient(x, conn, B, F):
+    """Deformation gradient ``F`` (n_hex, 3, 3) at the centre of every hexahedron (out)."""
+    for e in prange(conn.shape[0]):
+        for i in range(3):
+            for j in range(3):
+                s = 0.0
+                for a in range(8):
+                    s += x[conn[e, a], i] * B[e, a, j]
+                F[e, i, j] = s
