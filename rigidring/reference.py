@@ -43,7 +43,8 @@ from .units import UnitError, unit
 __all__ = ["PrintedRow", "data_path", "printed_rows", "tire_description", "printed_table",
            "ReferenceTire", "ReferenceDataWarning", "hlfs", "tire_materials",
            "validation_measured", "soil_cards", "soil_targets", "stress_at_depth",
-           "multipass_rrc", "sidewall_nodal_damping", "HLFS_LOADS_N", "HLFS_PRESSURES_PA"]
+           "multipass_rrc", "sidewall_nodal_damping", "HLFS_LOADS_N", "HLFS_PRESSURES_PA",
+           "table_symbol_to_fields", "UnitReinterpretation"]
 
 _PACKAGE_DATA = "rigidring.data"
 
@@ -272,6 +273,19 @@ _OUT_OF_PLANE_MAP = {
     "k_l_soil": ("k_l_soil", 1.0), "c_l_soil": ("c_l_soil", 1.0),
 }
 _RRC = ("rrc", "RRC_soil")
+
+
+def table_symbol_to_fields(symbol: str) -> list[tuple[str, float]]:
+    """The dataclass fields a table symbol sets, with the factor: ``"k_bz"`` ->
+    ``[("k_bx", 1.0), ("k_bz", 1.0)]``, ``"2a_soil"`` -> ``[("a", 0.5)]``, a field name ->
+    itself, anything else -> ``[]``."""
+    out = [(name, f) for mapping in (_IN_PLANE_MAP, _OUT_OF_PLANE_MAP)
+           for name, (sym, f) in mapping.items() if sym == symbol]
+    if symbol == _RRC[1]:
+        out.append((_RRC[0], 1.0))
+    if not out and symbol in _FIELDS_ALL:
+        out.append((symbol, 1.0))
+    return out
 
 
 @dataclass(frozen=True)
