@@ -312,7 +312,7 @@ def _read_csv(path: Path, allow_unitless: bool):
 def _read_sidecar(side: Path) -> dict:
     try:
         with open(side, encoding="utf-8") as fh:
-            doc = json.load(fh, parse_constant=_reject_constant)
+            doc = json.load(fh)
     except json.JSONDecodeError as exc:
         raise DataFileError(side, f"not valid JSON: {exc.msg}", row=exc.lineno) from None
     except ValueError as exc:
@@ -336,10 +336,6 @@ def _read_sidecar(side: Path) -> dict:
     if not isinstance(doc["source"], str):
         raise DataFileError(side, "expected a string", column="source")
     return doc
-
-
-def _reject_constant(name: str):
-    raise ValueError(f"{name} is not allowed in a sidecar (values must be finite numbers)")
 
 
 def _si_keys(obj: dict, where: str, path=None) -> dict:

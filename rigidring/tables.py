@@ -537,7 +537,7 @@ class ParameterTable:
         path = Path(path)
         try:
             with open(path, encoding="utf-8") as fh:
-                doc = json.load(fh, parse_constant=_reject_constant)
+                doc = json.load(fh)
         except json.JSONDecodeError as exc:
             raise DataFileError(path, f"not valid JSON: {exc}", row=exc.lineno) from None
         except ValueError as exc:
@@ -709,10 +709,6 @@ def _csv_number(path, row: int, column: str, text: str) -> float:
     if not math.isfinite(value):
         raise DataFileError(path, f"value must be finite, got {text!r}", row=row, column=column)
     return value
-
-
-def _reject_constant(name: str):
-    raise ValueError(f"{name} is not allowed (values must be finite numbers)")
 
 
 def _json_list(path, key, obj, row=None) -> list:

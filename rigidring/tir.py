@@ -87,6 +87,8 @@ _IN_FIELDS = tuple(f.name for f in fields(InPlaneParams))
 _OUT_FIELDS = tuple(f.name for f in fields(OutOfPlaneParams))
 _ALL_FIELDS = tuple(dict.fromkeys(_IN_FIELDS + _OUT_FIELDS))
 _OPTIONAL = ("k_soil", "k_l_soil")
+_REQUIRED = {"INERTIA": ("BELT_MASS", "BELT_IXX", "BELT_IYY"),
+             "STRUCTURAL": ("FREQ_LONG", "FREQ_LAT", "FREQ_YAW", "FREQ_WINDUP")}
 
 
 def _key(name: str) -> str:
@@ -320,6 +322,11 @@ class TirFile:
         """The rigid-ring symbols implied by the MF-Swift keys alone (SI)."""
         out: dict[str, float] = {}
         two_pi = 2.0 * math.pi
+        # The belt inertia and the four structural modes are what makes a file a rigid-ring
+        # (MF-Swift) file: refuse one without them.
+        for section, keys in _REQUIRED.items():
+            for key in keys:
+                self.number(section, key)
         if self.has("INERTIA", "BELT_MASS"):
             out["m_b"] = self.number("INERTIA", "BELT_MASS")
         if self.has("INERTIA", "BELT_IXX"):
