@@ -30,6 +30,7 @@ thesis, Ontario Tech University.
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass, fields, asdict
 
 __all__ = [
@@ -159,6 +160,10 @@ class _Validated:
             value = getattr(self, f.name)
             if value is None and f.name in self._OPTIONAL:
                 continue
+            # numpy scalars (float32, int64) are real numbers too: store them as float
+            if isinstance(value, numbers.Real) and not isinstance(value, (bool, float)):
+                value = float(value)
+                object.__setattr__(self, f.name, value)
             _check(f.name, value, allow_zero=f.name in self._ZERO_OK)
         self._check_relations()
 

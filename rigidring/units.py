@@ -95,11 +95,14 @@ UNITS: tuple[Unit, ...] = (
     _u("N_per_deg", 1.0 / _DEG, "N_per_rad", "N/deg"),
     _u("N_per_unit_slip", 1.0, "N_per_unit_slip", "N/unit slip", "N/1"),
     _u("kN_per_unit_slip", 1e3, "N_per_unit_slip", "kN/unit slip"),
-    _u("kN_per_m_n1", 1e3, "kN_per_m_n1", "kN/m^(n+1)"),  # Bekker k_c: SI factor depends on n
-    _u("kN_per_m_n2", 1e3, "kN_per_m_n2", "kN/m^(n+2)"),  # Bekker k_phi
+    # Bekker k_c and k_phi: N/m^(n+1), N/m^(n+2); kN -> N is 1e3 whatever n (lengths stay m)
+    _u("kN_per_m_n1", 1e3, "N_per_m_n1", "kN/m^(n+1)"),
+    _u("kN_per_m_n2", 1e3, "N_per_m_n2", "kN/m^(n+2)"),
     _u("per_s", 1.0, "per_s", "1/s", "rad/s (damping)"),
     _u("J", 1.0, "J", "J"),
     _u("W", 1.0, "W", "W"),
+    _u("N_per_m_n1", 1.0, "N_per_m_n1", "N/m^(n+1)"),
+    _u("N_per_m_n2", 1.0, "N_per_m_n2", "N/m^(n+2)"),
 )
 
 _BY_TOKEN = {u.token: u for u in UNITS}
