@@ -30,8 +30,8 @@ often truncates). Stated masses and inertias carry the half unit of their stated
 loads and the study's assumed damping ratio 0.05 are exact. Where every period of a table is a
 multiple of 0.01 s (a 100 Hz output), each period is taken as exact in the arithmetic
 (it is a difference of two sample times) and the mass check allows it to be off by one output
-interval. A table prints a row in one format, so the precision of a row is the most decimals any
-of its values shows in the file. Rounding in the last printed digit is therefore never a finding.
+interval. A table prints a row in one format, so a value's precision is the most decimals that
+any value of its row of the same order of magnitude shows in the file. Rounding in the last printed digit is therefore never a finding.
 
 References
 ----------
@@ -83,6 +83,7 @@ _RISING_WITH_PRESSURE = ("k_tot", "f", "k_btheta", "k_by", "k_bgamma", "k_l")
 _GENERIC_UNITS = {"c_c": None, "omega": "rad_per_s", "omega_n": "rad_per_s",
                   "omega_d": "rad_per_s", "delta": "1", "xi": "1", "tau_d": "s",
                   "y_l_ss": "m", "y_l_ss_soil": "m", "k_k_soil/v_tr": "N_s_per_m"}
+_FREQUENCIES = {"omega", "omega_n", "omega_d"}  # may coincide at light damping
 _OUTPUT_INTERVAL_S = 0.01
 _OSMIUM_DENSITY = 22590.0  # kg/m^3, the densest element
 _LIGHTEST_RUBBER_DENSITY = 850.0  # kg/m^3, below any elastomer compound (EPDM gum ~860)
@@ -155,17 +156,22 @@ def _values_from_file(path: Path) -> list[_Value]:
 
 def _values(rows: Sequence[PrintedRow], texts: Sequence[str] | None = None) -> list[_Value]:
     """Printed values with their half unit. A table prints one row (table, symbol) in one
-    format, so the row's precision is the most decimals any of its values shows (the file
-    drops trailing zeros: ``0.320`` is stored as ``0.32``)."""
+    format, and the file drops trailing zeros (``0.320`` is stored as ``0.32``), so a value's
+    precision is the most decimals shown by any value of its row with the same order of
+    magnitude (a row printed to significant digits keeps its own precision per decade)."""
     texts = list(texts) if texts is not None else [repr(float(r.value)) for r in rows]
-    decimals: dict[tuple[str, str], int] = {}
+    decimals: dict[tuple, int] = {}
+
+    def key(r):
+        mag = math.floor(math.log10(abs(r.value))) if r.value != 0 else None
+        return (r.table, r.symbol, mag)
+
     for r, t in zip(rows, texts):
-        key = (r.table, r.symbol)
-        decimals[key] = max(decimals.get(key, -99), _decimals(t))
+        decimals[key(r)] = max(decimals.get(key(r), -99), _decimals(t))
     out = []
     for r in rows:
         factor = r.value_si / r.value if r.value != 0 else unit(r.unit_printed).factor
-        h = 0.5 * 10.0 ** (-decimals[(r.table, r.symbol)]) * abs(factor)
+        h = 0.5 * 10.0 ** (-decimals[key(r)]) * abs(factor)
         out.append(_Value(r.table, r.symbol, r.quantity, r.load, r.pressure, r.value,
                           r.unit_printed, r.value_si, r.unit_si, h, r.row))
     return out
@@ -459,7 +465,7 @@ def _check_copy_errors(a: _Auditor) -> None:
         for i, s1 in enumerate(syms):
             for s2 in syms[i + 1:]:
                 v1, v2 = vectors[s1], vectors[s2]
-                if len(v1) < 3 or v1 != v2:
+                if len(v1) < 3 or v1 != v2 or {s1, s2} <= _FREQUENCIES:
                     continue
                 source = _IN_PLANE_SOURCE if table in _IN_PLANE_SUMMARY else _OUT_OF_PLANE_SOURCE
                 wrong, right = s1, s2
