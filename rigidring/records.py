@@ -187,6 +187,29 @@ class Record:
         """Time (s)."""
         return self.columns["t"]
 
+    def require(self, **columns: str) -> None:
+        """Check that the record has each column with a unit of the given SI dimension.
+
+        Examples
+        --------
+        ``record.require(force="N", deflection="m")`` accepts ``force_kN`` and
+        ``deflection_mm`` columns (converted on reading) and refuses a record without them.
+
+        Raises
+        ------
+        DataFileError
+            Naming the record file (``meta["path"]``), row 1 (the header) and the column.
+        """
+        path = self.meta.get("path", "<record>")
+        for name, si in columns.items():
+            if name not in self.columns:
+                raise DataFileError(path, f"{self.kind} record needs a column {name}_<unit> "
+                                    f"in {si} (or a compatible unit); it has "
+                                    f"{self.column_names()}", row=1, column=f"{name}_{si}")
+            if self.units[name] not in (si, ""):
+                raise DataFileError(path, f"column {name!r} is in {self.units[name]}, expected "
+                                    f"a unit of {si}", row=1, column=f"{name}_{self.units[name]}")
+
     def column_names(self) -> list[str]:
         """CSV column names in SI (``t_s``, ``force_N``)."""
         return [f"{k}_{u}" if u else k for k, u in self.units.items()]

@@ -167,3 +167,16 @@ def test_write_replaces_existing_atomically(tmp_path):
     assert sorted(os.listdir(tmp_path)) == ["r.csv", "r.json"]
     back = read_record(tmp_path / "r.csv")
     assert back.meta["source"] == "b" and np.array_equal(back.columns["y"], 2 * x)
+
+
+def test_require_names_the_missing_column(tmp_path):
+    """A procedure asks for force in N and deflection in m; a record with deflection_mm
+    passes (converted to m), one without force fails naming the file, header row and column."""
+    p = _write_pair(tmp_path, ["t_s", "deflection_mm"], [["0", "1"], ["1", "2"]])
+    rec = read_record(p)
+    rec.require(deflection="m")
+    with pytest.raises(DataFileError, match="needs a column force_<unit>") as err:
+        rec.require(force="N", deflection="m")
+    assert err.value.path == str(p) and err.value.row == 1 and err.value.column == "force_N"
+    with pytest.raises(DataFileError, match="expected a unit of N"):
+        rec.require(deflection="N")

@@ -190,3 +190,16 @@ def test_other_loader_rejects_bad_number(tmp_path):
     with pytest.raises(DataFileError, match="expected a number") as err:
         soil_cards(p)
     assert err.value.row == 2 and err.value.column == "tangent_modulus_Et_MPa"
+
+
+def test_cli_tables_export_round_trips(tmp_path, ref):
+    """`rigidring tables export` writes tables that read back equal to the reference."""
+    from rigidring.cli import main
+    from rigidring.tables import ParameterTable
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ReferenceDataWarning)
+        assert main(["tables", "export", "--out-dir", str(tmp_path), "--format", "csv"]) == 0
+        assert main(["tables", "export", "--out-dir", str(tmp_path), "--format", "json"]) == 0
+    assert ParameterTable.read_csv(tmp_path / "hlfs_in_plane.csv") == ref.in_plane
+    assert ParameterTable.read_json(tmp_path / "hlfs_out_of_plane.json") == ref.out_of_plane
