@@ -1,1 +1,51 @@
-"""identify package."""
+"""identify: rigid-ring and soil parameters from test records.
+
+Estimators (:mod:`identify.signals`, :mod:`identify.spectra`, :mod:`identify.slopes`,
+:mod:`identify.soil`, :mod:`identify.kalman`) work on plain SI arrays and return frozen result
+objects with values and standard errors; :mod:`identify.procedures` maps each virtual test of
+the reference study to its parameters.
+
+Public names are re-exported lazily (on first attribute access) so that importing the package,
+as the ``rigidring`` command line does, stays instant.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+_EXPORTS = {
+    "identify.signals": (
+        "IdentificationError", "FreeDecayResult", "FreeDecaySummary", "TwoPeakResult",
+        "log_decrement", "damped_sine_fit", "two_peak", "free_decay", "find_extrema",
+        "check_series",
+    ),
+    "identify.spectra": ("Spectrum", "SpectralPeak", "amplitude_spectrum", "spectral_peak",
+                         "first_mode"),
+    "identify.slopes": ("SlopeResult", "linear_range_slope", "slope_at_zero", "slip_ratio",
+                        "secant_stiffness"),
+    "identify.soil": ("BekkerResult", "MohrCoulombResult", "JanosiResult", "bekker_fit",
+                      "mohr_coulomb_fit", "janosi_fit"),
+    "identify.kalman": ("ukf_free_decay",),
+    "identify.procedures": (
+        "ProcedureResult", "steady_mean", "split_step_release", "vertical_stiffness_ramp",
+        "drum_cleat_first_mode", "rotational_step_release", "translational_step_release",
+        "camber_step_release", "lateral_stiffness_rigid", "lateral_stiffness_soil",
+        "soil_vertical_stiffness", "longitudinal_slip_sweep", "cornering_sweep",
+        "rolling_resistance", "rolling_resistance_multipass", "pressure_sinkage", "shear_box",
+    ),
+}
+_WHERE = {name: mod for mod, names in _EXPORTS.items() for name in names}
+__all__ = sorted(_WHERE)
+
+
+def __getattr__(name: str):
+    mod = _WHERE.get(name)
+    if mod is None:
+        raise AttributeError(f"module 'identify' has no attribute {name!r}")
+    value = getattr(importlib.import_module(mod), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))

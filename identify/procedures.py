@@ -1,0 +1,709 @@
+"""Procedures: one function per virtual test of the reference study, from time series to
+rigid-ring parameters.
+
+Every procedure takes plain SI arrays (and, where the physics needs one, an explicit mass or
+inertia: never a buried constant) and returns a :class:`ProcedureResult`: a read-only mapping
+``symbol -> value`` (SI, symbols of :data:`rigidring.params.SYMBOLS` where one exists), with
+``std`` (standard errors), ``settings`` (everything the procedure chose or was given: ranges,
+windows, masses) and ``notes`` (what a reader should know: infeasible relations, the study's
+variant of a formula).
+
+Procedures and the study's equations (Sharifi 2020):
+
+=============================  ===================================  ======================
+function                       parameters                           equations
+=============================  ===================================  ======================
+vertical_stiffness_ramp        k_tot                                6-1, Sec. 3.3.1
+drum_cleat_first_mode          f, omega (first vertical mode)       Sec. 3.3.1, Fig. 3-8
+rotational_step_release        k_btheta, c_btheta                   6-8 to 6-15
+translational_step_release     k_by, c_by                           6-20 to 6-27
+camber_step_release            k_bgamma, c_bgamma                   6-28 to 6-35
+lateral_stiffness_rigid        k_l, c_l                             6-36 to 6-43
+lateral_stiffness_soil         k_l_tot_soil, k_l_soil, c_l_soil     6-44 to 6-51
+soil_vertical_stiffness        k_soil                               6-16
+longitudinal_slip_sweep        k_k, c_cx (k_k / v_tr), k_cx         3-5, 3-6, 6-18, 6-19
+cornering_sweep                k_f, k_M                             6-52, 6-53
+rolling_resistance             rrc (single pass / per pass)         6-55
+pressure_sinkage               k_c, k_phi, n (or k_eq, n)           4-1, 4-2
+shear_box                      c, phi, K                            4-3, 4-4
+=============================  ===================================  ======================
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from identify.signals import IdentificationError, check_series, free_decay
+from identify.slopes import linear_range_slope, secant_stiffness, slip_ratio, slope_at_zero
+from identify.soil import bekker_fit, janosi_fit, mohr_coulomb_fit
+from identify.spectra import first_mode
+
+__all__ = [
+    "ProcedureResult",
+    "StepRelease",
+    "split_step_release",
+    "steady_mean",
+    "vertical_stiffness_ramp",
+    "drum_cleat_first_mode",
+    "rotational_step_release",
+    "translational_step_release",
+    "camber_step_release",
+    "lateral_stiffness_rigid",
+    "lateral_stiffness_soil",
+    "soil_vertical_stiffness",
+    "longitudinal_slip_sweep",
+    "cornering_sweep",
+    "rolling_resistance",
+    "rolling_resistance_multipass",
+    "pressure_sinkage",
+    "shear_box",
+]
+
+
+@dataclass(frozen=True)
+class ProcedureResult(Mapping):
+    """Parameters identified by one procedure: ``result["k_by"]`` (SI), ``result.std["k_by"]``.
+
+    ``value`` and ``std`` map symbols to floats (``std`` has ``None`` where the method gives
+    no uncertainty); ``unit`` maps symbols to SI unit tokens; ``settings`` and ``notes``
+    describe how the values were obtained; ``details`` holds the full estimator outputs.
+    """
+
+    procedure: str
+    value: dict
+    std: dict
+    unit: dict
+    settings: dict = field(default_factory=dict)
+    notes: tuple = ()
+    details: dict = field(default_factory=dict)
+
+    def __getitem__(self, key):
+        return self.value[key]
+
+    def __iter__(self):
+        return iter(self.value)
+
+    def __len__(self):
+        return len(self.value)
+
+    def as_dict(self) -> dict:
+        """JSON-ready form: ``{"procedure", "values": {symbol: {"value", "std", "unit"}},
+        "settings", "notes", "details"}``."""
+        return {
+            "procedure": self.procedure,
+            "values": {k: {"value": _f(v), "std": _f(self.std.get(k)), "unit": self.unit.get(k)}
+                       for k, v in self.value.items()},
+            "settings": _jsonable(self.settings),
+            "notes": list(self.notes),
+            "details": _jsonable(self.details),
+        }
+
+
+def _f(v):
+    if v is None:
+        return None
+    v = float(v)
+    return v if math.isfinite(v) else None
+
+
+def _jsonable(obj):
+    if isinstance(obj, dict):
+        return {str(k): _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return [_jsonable(v) for v in obj.tolist()]
+    if isinstance(obj, (np.floating, float)):
+        return _f(obj)
+    if isinstance(obj, np.integer):
+        return int(obj)
+    return obj
+
+
+def _positive(value, name):
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise IdentificationError(f"{name} must be a number, got {value!r}") from None
+    if not (math.isfinite(v) and v > 0):
+        raise IdentificationError(f"{name} must be finite and > 0, got {value!r}")
+    return v
+
+
+# --------------------------------------------------------------------------- helpers
+
+
+def steady_mean(t, y, *, name: str = "y"):
+    """Mean of the steady part of a record, the initial transient cut by the MSER rule.
+
+    The truncation point ``d`` minimises ``var(y[d:]) / (n - d)^2`` over the first half of the
+    record (White 1997, MSER); the standard error uses batch means (20 batches) so that
+    correlated samples are not counted as independent.
+
+    Returns
+    -------
+    (mean, std_error, t_start) : (unit of y, unit of y, s)
+
+    References
+    ----------
+    White, K.P. (1997). An effective truncation heuristic for bias reduction in simulation
+    output. Simulation 69(6), 323-334.
+    """
+    t, y = check_series(t, y, name=name, min_samples=20)
+    n = y.size
+    best, d_best = math.inf, 0
+    step = max(n // 200, 1)
+    for d in range(0, n // 2, step):
+        tail = y[d:]
+        stat = tail.var() / (n - d) ** 2
+        if stat < best:
+            best, d_best = stat, d
+    tail = y[d_best:]
+    nb = 20 if tail.size >= 40 else max(tail.size // 2, 2)
+    m = tail.size // nb
+    bm = tail[: m * nb].reshape(nb, m).mean(axis=1)
+    se = float(bm.std(ddof=1) / math.sqrt(nb))
+    return float(tail.mean()), se, float(t[d_best])
+
+
+@dataclass(frozen=True)
+class StepRelease:
+    """A step-release record split at the release: hold window statistics and the decay."""
+
+    load_hold: float
+    load_hold_std: float
+    response_hold: float
+    response_hold_std: float
+    t_release: float
+    hold_window: tuple
+    t_decay: np.ndarray
+    y_decay: np.ndarray
+
+
+def split_step_release(t, load, response, *, hold_fraction: float = 0.3,
+                       release_fraction: float = 0.5) -> StepRelease:
+    """Split a step-release record: the hold before release, the free decay after.
+
+    The release is the first sample after the largest load where ``|load|`` falls below
+    ``release_fraction`` of the held load. The hold statistics are averaged over the last
+    ``hold_fraction`` of the time between the largest load and the release (the steady part).
+
+    Parameters
+    ----------
+    t : array_like (s)
+    load : array_like (N or N m)
+        Applied force or moment.
+    response : array_like (m or rad)
+        Displacement or rotation.
+
+    Raises
+    ------
+    IdentificationError
+        No release found, or too short a hold or decay.
+    """
+    t, load = check_series(t, load, name="load")
+    _, response = check_series(t, response, name="response")
+    i_max = int(np.argmax(np.abs(load)))
+    f_max = abs(load[i_max])
+    if f_max == 0:
+        raise IdentificationError("the load is zero throughout: no step to release")
+    low = np.flatnonzero(np.abs(load[i_max:]) < release_fraction * f_max)
+    if low.size == 0:
+        raise IdentificationError("the load is never released (it stays above half its peak)")
+    i_rel = i_max + int(low[0])
+    # hold window: the loaded samples before release, their last hold_fraction
+    loaded = np.flatnonzero(np.abs(load[:i_rel]) >= release_fraction * f_max)
+    i0 = int(loaded[0])
+    i_h = i0 + int((1 - hold_fraction) * (i_rel - i0))
+    if i_rel - i_h < 5:
+        raise IdentificationError(
+            f"hold too short before the release at t = {t[i_rel]:.4g} s: {i_rel - i_h} samples "
+            "in the steady window (need 5)"
+        )
+    lh, yh = load[i_h:i_rel], response[i_h:i_rel]
+    if t.size - i_rel < 32:
+        raise IdentificationError(f"decay after release too short: {t.size - i_rel} samples (need 32)")
+    return StepRelease(
+        float(lh.mean()), float(lh.std(ddof=1) / math.sqrt(lh.size)),
+        float(yh.mean()), float(yh.std(ddof=1) / math.sqrt(yh.size)),
+        float(t[i_rel]), (float(t[i_h]), float(t[i_rel - 1])), t[i_rel:], response[i_rel:],
+    )
+
+
+def _step_release_procedure(name, t, load, response, mass, k_sym, c_sym, k_unit, c_unit,
+                            mass_name, eqs, **kw) -> ProcedureResult:
+    m = _positive(mass, mass_name)
+    sr = split_step_release(t, load, response, **kw)
+    summ = free_decay(sr.t_decay, sr.y_decay)
+    fit = summ.fit
+    # stiffness: held load over deflection from the released equilibrium (the fitted offset)
+    defl = sr.response_hold - fit.offset
+    if defl == 0:
+        raise IdentificationError("no deflection under the held load")
+    k = sr.load_hold / defl
+    off_std = math.sqrt(max(fit.extra.get("residual_std", 0.0) ** 2 / max(fit.n_used, 1), 0.0))
+    k_std = abs(k) * math.hypot(sr.load_hold_std / sr.load_hold if sr.load_hold else 0.0,
+                                math.hypot(sr.response_hold_std, off_std) / abs(defl))
+    c, c_std = fit.damping(m)
+    cc, cc_std = fit.critical_damping(m)
+    k_dyn, k_dyn_std = fit.stiffness_from_frequency(m)
+    values = {k_sym: k, c_sym: c, "zeta": fit.zeta, "omega_n": fit.omega_n,
+              "omega_d": fit.omega_d, "delta": fit.delta, "tau_d": fit.tau_d, "c_c": cc}
+    std = {k_sym: k_std, c_sym: c_std, "zeta": fit.zeta_std, "omega_n": fit.omega_n_std,
+           "omega_d": fit.omega_d_std, "delta": fit.delta_std, "tau_d": fit.tau_d_std,
+           "c_c": cc_std}
+    units = {k_sym: k_unit, c_sym: c_unit, "zeta": "1", "omega_n": "rad_per_s",
+             "omega_d": "rad_per_s", "delta": "1", "tau_d": "s", "c_c": c_unit}
+    notes = []
+    rel = abs(k_dyn / k - 1)
+    if rel > 0.1:
+        notes.append(
+            f"the static stiffness {k:.6g} and the stiffness implied by the frequency and the "
+            f"stated {mass_name} ({k_dyn:.6g} = {mass_name} * omega_n^2) differ by "
+            f"{100 * rel:.0f} %: the {mass_name} does not match the oscillating body, or the "
+            "oscillation is not single-degree-of-freedom"
+        )
+    details = {"free_decay": summ.as_dict(m), "k_from_frequency": k_dyn,
+               "k_from_frequency_std": k_dyn_std}
+    settings = {mass_name: m, "t_release_s": sr.t_release, "hold_window_s": sr.hold_window,
+                "load_hold": sr.load_hold, "response_hold": sr.response_hold,
+                "equilibrium_after_release": fit.offset, "estimator": "damped_sine_fit",
+                "equations": eqs}
+    if summ.two_peak is not None:
+        details["two_peak_" + c_sym] = summ.two_peak.damping(m)
+    return ProcedureResult(name, values, std, units, settings, tuple(notes), details)
+
+
+# --------------------------------------------------------------------------- procedures
+
+
+def vertical_stiffness_ramp(deflection_m, force_N, **kw) -> ProcedureResult:
+    """Total vertical stiffness on rigid ground from a ramp load (Eq. 6-1).
+
+    The slope of force against deflection over the automatically chosen linear range
+    (:func:`identify.slopes.linear_range_slope`); the study's literal ``load / deflection``
+    at the largest load is given in ``details["k_tot_secant"]``.
+
+    Parameters
+    ----------
+    deflection_m : array_like (m)
+    force_N : array_like (N)
+    """
+    r = linear_range_slope(deflection_m, force_N, xname="deflection_m", yname="force_N", **kw)
+    notes = () if r.linear else ("no range passed the linearity test; the least-curved range was used",)
+    return ProcedureResult(
+        "vertical_stiffness_ramp", {"k_tot": r.slope}, {"k_tot": r.slope_std}, {"k_tot": "N_per_m"},
+        {"linear_range_m": r.x_range, "n_points": r.n_points, "equations": "6-1"}, notes,
+        {"k_tot_secant": secant_stiffness(deflection_m, force_N), "intercept_N": r.intercept},
+    )
+
+
+def drum_cleat_first_mode(t_s, force_N, *, drum_speed_rad_per_s: float,
+                          drum_radius_m: float | None = None, wheel_radius_m: float | None = None,
+                          f_min_hz: float = 5.0, f_max_hz: float | None = None,
+                          window: str = "hann") -> ProcedureResult:
+    """First vertical mode from a drum-cleat record (Sec. 3.3.1, Fig. 3-8).
+
+    The drum rotation frequency ``Omega / 2 pi`` and, if both radii are given, the wheel's
+    ``Omega R_drum / (2 pi R_wheel)``, with all their harmonics, are excluded; the lowest
+    remaining peak is the first structural mode (:func:`identify.spectra.first_mode`).
+
+    Parameters
+    ----------
+    t_s : array_like (s)
+    force_N : array_like (N)
+        Vertical spindle force.
+    drum_speed_rad_per_s : float (rad/s)
+        Drum angular speed (the study: 5.55 and 11.1 rad/s).
+    drum_radius_m, wheel_radius_m : float (m), optional
+        Radii for the wheel rotation frequency (the study's drum: 2.5 m).
+    f_min_hz : float (Hz)
+        Lowest frequency searched (default 5 Hz).
+    """
+    om = _positive(drum_speed_rad_per_s, "drum_speed_rad_per_s")
+    rot = [om / (2 * math.pi)]
+    if drum_radius_m is not None and wheel_radius_m is not None:
+        rot.append(om * _positive(drum_radius_m, "drum_radius_m")
+                   / (2 * math.pi * _positive(wheel_radius_m, "wheel_radius_m")))
+    pk = first_mode(t_s, force_N, rotation_hz=rot, f_min=f_min_hz, f_max=f_max_hz, window=window)
+    values = {"f": pk.f_peak, "omega": 2 * math.pi * pk.f_peak}
+    std = {"f": None, "omega": None}
+    units = {"f": "Hz", "omega": "rad_per_s"}
+    if pk.zeta_half_power is not None:
+        values["zeta"] = pk.zeta_half_power
+        std["zeta"] = None
+        units["zeta"] = "1"
+    return ProcedureResult(
+        "drum_cleat_first_mode", values, std, units,
+        {"rotation_hz": rot, "search_band_hz": (f_min_hz, f_max_hz), "window": window,
+         "resolution_hz": pk.df_raw},
+        ("spectral estimates carry no standard error; resolution_hz is the raw FFT resolution "
+         "(the peak is interpolated well below it)",),
+        {"peak": pk.as_dict()},
+    )
+
+
+def rotational_step_release(t_s, moment_N_m, theta_rad, *, inertia_kg_m2: float,
+                            **kw) -> ProcedureResult:
+    """In-plane rotational stiffness and damping: ``k_btheta = M / theta_ss`` (Eq. 6-8) and
+    ``c_btheta = zeta 2 I_by omega_n`` (Eq. 6-9 to 6-15) from a step release.
+
+    Parameters
+    ----------
+    t_s : array_like (s)
+    moment_N_m : array_like (N m)
+        Applied moment about the spin axis (force times lever arm).
+    theta_rad : array_like (rad)
+        Belt rotation relative to the rim.
+    inertia_kg_m2 : float (kg m^2)
+        Belt inertia about the spin axis ``I_by`` (the study states 5.586 kg m^2).
+    """
+    return _step_release_procedure("rotational_step_release", t_s, moment_N_m, theta_rad,
+                                   inertia_kg_m2, "k_btheta", "c_btheta", "N_m_per_rad",
+                                   "N_m_s_per_rad", "inertia_kg_m2", "6-8 to 6-15", **kw)
+
+
+def translational_step_release(t_s, force_N, y_m, *, mass_kg: float, **kw) -> ProcedureResult:
+    """Out-of-plane translational sidewall stiffness and damping ``k_by``, ``c_by``
+    (Eq. 6-20 to 6-27) from a lateral step release of the belt.
+
+    Parameters
+    ----------
+    t_s : array_like (s)
+    force_N : array_like (N)
+        Total applied lateral force (the study: two 15 kN loads, 30 kN).
+    y_m : array_like (m)
+        Belt lateral displacement.
+    mass_kg : float (kg)
+        Oscillating mass (the study's Eq. 6-26 uses 67.2 kg, the tire plus rim; the belt is
+        37.2 kg: state which).
+    """
+    return _step_release_procedure("translational_step_release", t_s, force_N, y_m, mass_kg,
+                                   "k_by", "c_by", "N_per_m", "N_s_per_m", "mass_kg",
+                                   "6-20 to 6-27", **kw)
+
+
+def camber_step_release(t_s, moment_N_m, gamma_rad, *, inertia_kg_m2: float,
+                        **kw) -> ProcedureResult:
+    """Out-of-plane rotational sidewall stiffness and damping ``k_bgamma``, ``c_bgamma``
+    (Eq. 6-28 to 6-35) from a step release of a moment about the longitudinal axis.
+
+    Parameters
+    ----------
+    t_s : array_like (s)
+    moment_N_m : array_like (N m)
+        Applied moment (the two opposite lateral loads times their distance).
+    gamma_rad : array_like (rad)
+        Belt rotation about the longitudinal axis.
+    inertia_kg_m2 : float (kg m^2)
+        Belt inertia about the longitudinal axis ``I_bx``.
+    """
+    return _step_release_procedure("camber_step_release", t_s, moment_N_m, gamma_rad,
+                                   inertia_kg_m2, "k_bgamma", "c_bgamma", "N_m_per_rad",
+                                   "N_m_s_per_rad", "inertia_kg_m2", "6-28 to 6-35", **kw)
+
+
+def lateral_stiffness_rigid(t_s, force_N, y_m, *, mass_kg: float, **kw) -> ProcedureResult:
+    """Lateral stiffness and damping at the spindle on rigid ground, ``k_l``, ``c_l``
+    (Eq. 6-36 to 6-43) from a lateral step release.
+
+    Parameters
+    ----------
+    t_s : array_like (s)
+    force_N : array_like (N)
+        Lateral spindle force (the study: 1.5 kN).
+    y_m : array_like (m)
+        Spindle lateral displacement.
+    mass_kg : float (kg)
+        Oscillating mass (the study: wheel, 67.2 kg).
+    """
+    return _step_release_procedure("lateral_stiffness_rigid", t_s, force_N, y_m, mass_kg,
+                                   "k_l", "c_l", "N_per_m", "N_s_per_m", "mass_kg",
+                                   "6-36 to 6-43", **kw)
+
+
+def lateral_stiffness_soil(t_s, force_N, y_m, *, mass_kg: float, k_l_N_per_m: float,
+                           **kw) -> ProcedureResult:
+    """Lateral stiffness on soil: total ``k_l_tot_soil`` and damping ``c_l_soil`` from a
+    lateral step release on soil, and the soil's own lateral spring from the series relation
+    ``1/k_l_soil = 1/k_l_tot_soil - 1/k_l`` (Eq. 6-44).
+
+    A soil spring in series can only lower the total stiffness: if ``k_l_tot_soil >= k_l``
+    the relation has no positive solution, ``k_l_soil`` is omitted and a note says so (the
+    study prints the absolute value of the negative result in that case).
+
+    Parameters
+    ----------
+    t_s, force_N, y_m, mass_kg
+        As :func:`lateral_stiffness_rigid`.
+    k_l_N_per_m : float (N/m)
+        Lateral stiffness on rigid ground at the same load and pressure.
+    """
+    kl = _positive(k_l_N_per_m, "k_l_N_per_m")
+    base = _step_release_procedure("lateral_stiffness_soil", t_s, force_N, y_m, mass_kg,
+                                   "k_l_tot_soil", "c_l_soil", "N_per_m", "N_s_per_m",
+                                   "mass_kg", "6-44 to 6-51", **kw)
+    values, std, units = dict(base.value), dict(base.std), dict(base.unit)
+    notes = list(base.notes)
+    kt, kt_s = values["k_l_tot_soil"], std["k_l_tot_soil"]
+    inv = 1.0 / kt - 1.0 / kl
+    if inv > 0:
+        ks = 1.0 / inv
+        values["k_l_soil"] = ks
+        std["k_l_soil"] = ks**2 * kt_s / kt**2
+        units["k_l_soil"] = "N_per_m"
+    else:
+        notes.append(
+            f"series relation infeasible: k_l_tot_soil = {kt:.6g} N/m is not below k_l = {kl:.6g} "
+            f"N/m, so 1/k_l_soil = {inv:.4g} m/N < 0; no positive soil spring in series explains "
+            "it (the study prints |1/inv| in this case)"
+        )
+    settings = dict(base.settings, k_l_N_per_m=kl)
+    return ProcedureResult(base.procedure, values, std, units, settings, tuple(notes), base.details)
+
+
+def soil_vertical_stiffness(sinkage_m, force_N, **kw) -> ProcedureResult:
+    """Soil vertical stiffness under the tire, ``k_soil`` (Eq. 6-16).
+
+    The study defines it as applied load over sinkage (a secant): that is ``k_soil``. The
+    tangent over the linear range of the load-sinkage curve is in ``details`` (soil stiffens
+    with load, so the two differ).
+
+    Parameters
+    ----------
+    sinkage_m : array_like (m)
+        Sinkage of the tire into the soil (spindle travel minus tire deflection, as the rig
+        reports it).
+    force_N : array_like (N)
+        Vertical load.
+    """
+    ks = secant_stiffness(sinkage_m, force_N)
+    r = linear_range_slope(sinkage_m, force_N, xname="sinkage_m", yname="force_N", **kw)
+    return ProcedureResult(
+        "soil_vertical_stiffness", {"k_soil": ks}, {"k_soil": None}, {"k_soil": "N_per_m"},
+        {"definition": "secant: load / sinkage at the largest load (Eq. 6-16)",
+         "equations": "6-16"}, (),
+        {"k_soil_tangent": r.slope, "k_soil_tangent_std": r.slope_std,
+         "tangent_range_m": r.x_range},
+    )
+
+
+def longitudinal_slip_sweep(v_m_per_s, omega_rad_per_s, fx_N, *, radius_m: float,
+                            contact_half_length_m: float | None = None,
+                            tread_speed_m_per_s: float | None = None,
+                            mode: str = "traction", study_range: float = 0.1) -> ProcedureResult:
+    """Longitudinal slip stiffness at zero slip ``k_k`` (Eq. 3-5, 3-6, 6-18), with the tread
+    stiffness ``k_cx = k_k / a`` (Eq. 6-19) and damping ``c_cx = k_k / v_tr`` when ``a`` and
+    ``v_tr`` are given.
+
+    Slip is in unit slip (Eq. 3-5 without the factor 100), so ``k_k`` is in N per unit slip;
+    the slope per percent would be 100 times smaller. The slope at zero comes from
+    :func:`identify.slopes.slope_at_zero`; the study's straight line over 0-10 % slip is in
+    ``details["k_k_study_line"]`` (it underestimates ``k_k`` whenever the curve bends
+    before 10 %).
+
+    Parameters
+    ----------
+    v_m_per_s : array_like (m/s)
+        Wheel-centre forward speed.
+    omega_rad_per_s : array_like (rad/s)
+        Spin rate.
+    fx_N : array_like (N)
+        Longitudinal force.
+    radius_m : float (m)
+        Rolling radius in the slip definition.
+    contact_half_length_m : float (m), optional
+        Half contact length ``a``.
+    tread_speed_m_per_s : float (m/s), optional
+        Steady tread speed ``v_tr``.
+    """
+    s = slip_ratio(v_m_per_s, omega_rad_per_s, _positive(radius_m, "radius_m"), mode=mode)
+    fx = np.asarray(fx_N, dtype=float)
+    r = slope_at_zero(s, fx, xname="slip", yname="fx_N")
+    values, std, units = {"k_k": r.slope}, {"k_k": r.slope_std}, {"k_k": "N_per_unit_slip"}
+    if contact_half_length_m is not None:
+        a = _positive(contact_half_length_m, "contact_half_length_m")
+        values["k_cx"], std["k_cx"], units["k_cx"] = r.slope / a, r.slope_std / a, "N_per_m"
+    if tread_speed_m_per_s is not None:
+        v = _positive(tread_speed_m_per_s, "tread_speed_m_per_s")
+        values["c_cx"], std["c_cx"], units["c_cx"] = r.slope / v, r.slope_std / v, "N_s_per_m"
+    details = {}
+    near = np.abs(s) <= study_range
+    if near.sum() >= 3:
+        line = slope_at_zero(s[near], fx[near], x_max=study_range, degree=1, min_points=3)
+        details["k_k_study_line"] = line.slope
+    return ProcedureResult(
+        "longitudinal_slip_sweep", values, std, units,
+        {"slip_definition": mode, "radius_m": radius_m, "slip_region": r.x_range,
+         "n_points": r.n_points, "local_polynomial_degree": int(r.curvature_t),
+         "equations": "3-5, 3-6, 6-18, 6-19"}, (), details,
+    )
+
+
+def cornering_sweep(alpha_rad, fy_N, mz_N_m=None) -> ProcedureResult:
+    """Cornering stiffness ``k_f`` (Eq. 6-52) and aligning-moment stiffness ``k_M``
+    (Eq. 6-53) at zero slip angle, from steady values at several slip angles.
+
+    The slopes at zero come from :func:`identify.slopes.slope_at_zero`; magnitudes are
+    reported (the sign of ``F_y`` against ``alpha`` depends on the axis convention; it is in
+    ``settings``). Use :func:`steady_mean` to reduce each run's time series to one value.
+
+    Parameters
+    ----------
+    alpha_rad : array_like (rad)
+        Slip angles (the study: 0, 1, 2, 4, ... 12 degrees).
+    fy_N : array_like (N)
+        Steady lateral force at each angle.
+    mz_N_m : array_like (N m), optional
+        Steady aligning moment at each angle.
+    """
+    r = slope_at_zero(alpha_rad, fy_N, xname="alpha_rad", yname="fy_N", min_points=4)
+    values = {"k_f": abs(r.slope)}
+    std = {"k_f": r.slope_std}
+    units = {"k_f": "N_per_rad"}
+    settings = {"alpha_region_rad": r.x_range, "fy_sign": int(np.sign(r.slope)),
+                "equations": "6-52, 6-53"}
+    details = {"k_f_study_line": abs(slope_at_zero(alpha_rad, fy_N, degree=1, min_points=3,
+                                                   x_max=float(np.max(np.abs(alpha_rad)))).slope)}
+    if mz_N_m is not None:
+        rm = slope_at_zero(alpha_rad, mz_N_m, xname="alpha_rad", yname="mz_N_m", min_points=4)
+        values["k_M"], std["k_M"], units["k_M"] = abs(rm.slope), rm.slope_std, "N_m_per_rad"
+        settings["mz_sign"] = int(np.sign(rm.slope))
+        settings["alpha_region_mz_rad"] = rm.x_range
+    return ProcedureResult("cornering_sweep", values, std, units, settings, (), details)
+
+
+def rolling_resistance(t_s, fx_N, fz_N) -> ProcedureResult:
+    """Rolling resistance coefficient ``rrc = F_x / F_z`` averaged over the steady part
+    (Eq. 6-55).
+
+    The steady part is found by the MSER rule on ``F_x / F_z`` (:func:`steady_mean`); the
+    ratio of the steady means of ``F_x`` and ``F_z`` is reported, its standard error from batch
+    means. ``F_x`` resisting the motion may be negative in the rig's axes: the magnitude is
+    reported.
+
+    Parameters
+    ----------
+    t_s : array_like (s)
+    fx_N : array_like (N)
+        Longitudinal (resisting) force.
+    fz_N : array_like (N)
+        Vertical force.
+    """
+    t, fx = check_series(t_s, fx_N, name="fx_N", min_samples=20)
+    _, fz = check_series(t, fz_N, name="fz_N", min_samples=20)
+    if np.any(fz == 0):
+        raise IdentificationError("fz_N is zero at some sample: F_x / F_z undefined")
+    ratio = np.abs(fx) / np.abs(fz)
+    _, _, t0 = steady_mean(t, ratio, name="rrc")
+    sel = t >= t0
+    mx, sx, _ = _batch_stats(np.abs(fx[sel]))
+    mz, sz, _ = _batch_stats(np.abs(fz[sel]))
+    rrc = mx / mz
+    se = rrc * math.hypot(sx / mx if mx else 0.0, sz / mz)
+    return ProcedureResult(
+        "rolling_resistance", {"rrc": rrc}, {"rrc": se}, {"rrc": "1"},
+        {"steady_from_s": t0, "equations": "6-55"}, (),
+        {"fx_mean_N": mx, "fz_mean_N": mz},
+    )
+
+
+def _batch_stats(y):
+    nb = 20 if y.size >= 40 else max(y.size // 2, 2)
+    m = y.size // nb
+    bm = y[: m * nb].reshape(nb, m).mean(axis=1)
+    return float(y.mean()), float(bm.std(ddof=1) / math.sqrt(nb)), nb
+
+
+def rolling_resistance_multipass(passes) -> ProcedureResult:
+    """Rolling resistance coefficient of each pass over the same soil (Table 6-18).
+
+    Parameters
+    ----------
+    passes : sequence of (t_s, fx_N, fz_N)
+        One record per pass, in order.
+
+    Returns
+    -------
+    ProcedureResult
+        ``rrc_pass1``, ``rrc_pass2``, ... (1).
+    """
+    values, std, units, settings = {}, {}, {}, {}
+    for i, item in enumerate(passes, start=1):
+        try:
+            t, fx, fz = item
+        except (TypeError, ValueError):
+            raise IdentificationError(f"pass {i}: expected (t_s, fx_N, fz_N)") from None
+        r = rolling_resistance(t, fx, fz)
+        values[f"rrc_pass{i}"], std[f"rrc_pass{i}"], units[f"rrc_pass{i}"] = r["rrc"], r.std["rrc"], "1"
+        settings[f"pass{i}_steady_from_s"] = r.settings["steady_from_s"]
+    if not values:
+        raise IdentificationError("no passes given")
+    return ProcedureResult("rolling_resistance_multipass", values, std, units, settings)
+
+
+def pressure_sinkage(plates) -> ProcedureResult:
+    """Bekker parameters from pressure-sinkage tests (Eq. 4-1): see
+    :func:`identify.soil.bekker_fit`.
+
+    Parameters
+    ----------
+    plates : sequence of (b_m, z_m, p_Pa)
+        Plate size (m; radius of a circular plate), sinkage (m) and pressure (Pa) arrays.
+    """
+    r = bekker_fit(plates)
+    if r.k_c is None:
+        values = {"k_eq": r.k_eq[0], "n": r.n}
+        std = {"k_eq": r.k_eq_std[0], "n": r.n_std}
+        units = {"k_eq": "N_per_m_n2", "n": "1"}
+    else:
+        values = {"k_c": r.k_c, "k_phi": r.k_phi, "n": r.n}
+        std = {"k_c": r.k_c_std, "k_phi": r.k_phi_std, "n": r.n_std}
+        units = {"k_c": "N_per_m_n1", "k_phi": "N_per_m_n2", "n": "1"}
+    return ProcedureResult("pressure_sinkage", values, std, units,
+                           {"plate_sizes_m": r.b_m, "equations": "4-1"}, (r.identifiable,),
+                           {"bekker": r.as_dict()})
+
+
+def shear_box(runs, *, area_m2: float | None = None) -> ProcedureResult:
+    """Mohr-Coulomb ``c``, ``phi`` from the peak shear stress of each run, and the Janosi
+    modulus ``K`` of each run's curve (Eq. 4-3, 4-4).
+
+    Parameters
+    ----------
+    runs : sequence of (sigma_Pa, j_m, tau)
+        Normal stress (Pa), shear displacement (m) and shear stress (Pa) of each run, or shear
+        force (N) when ``area_m2`` is given (the study: 0.15024 m^2).
+    area_m2 : float (m^2), optional
+        Shear plane area; the third array is then a force.
+    """
+    sig, tmax, Ks, Ks_std = [], [], [], []
+    A = None if area_m2 is None else _positive(area_m2, "area_m2")
+    for i, item in enumerate(runs):
+        try:
+            s, j, tau = item
+        except (TypeError, ValueError):
+            raise IdentificationError(f"run {i}: expected (sigma_Pa, j_m, tau)") from None
+        tau = np.asarray(tau, dtype=float) / (A if A else 1.0)
+        jr = janosi_fit(j, tau)
+        sig.append(float(s))
+        tmax.append(float(np.max(tau)))
+        Ks.append(jr.K)
+        Ks_std.append(jr.K_std)
+    mc = mohr_coulomb_fit(sig, tmax)
+    Ks, Ks_std = np.asarray(Ks), np.asarray(Ks_std)
+    w = 1.0 / np.maximum(Ks_std, 1e-300) ** 2
+    K = float((w * Ks).sum() / w.sum())
+    K_std = float(math.sqrt(1.0 / w.sum()))
+    return ProcedureResult(
+        "shear_box", {"c": mc.c, "phi": mc.phi, "K": K}, {"c": mc.c_std, "phi": mc.phi_std, "K": K_std},
+        {"c": "Pa", "phi": "rad", "K": "m"},
+        {"area_m2": A, "peak": "largest shear stress of each run", "equations": "4-3, 4-4"},
+        ("K is the inverse-variance mean over runs; per-run values in details",),
+        {"sigma_Pa": sig, "tau_max_Pa": tmax, "K_per_run_m": Ks.tolist(),
+         "K_per_run_m_std": Ks_std.tolist(), "mohr_coulomb": mc.as_dict()},
+    )
