@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import csv
 import functools
+import types
 import json
 import math
 import warnings
@@ -585,7 +586,7 @@ def _hlfs_cached(strict_units: bool) -> ReferenceTire:
         I_ax_kg_m2=m_a * (r_rim**2 / 2.0 + width**2 / 12.0),
         in_plane=in_plane,
         out_of_plane=out_of_plane,
-        sources=sources,
+        sources=types.MappingProxyType(sources),
         unit_reinterpretations=tuple(reinterpreted),
         notes=notes,
     )

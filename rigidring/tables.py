@@ -497,7 +497,7 @@ class ParameterTable:
                 if (load, pres) not in nodes:
                     raise DataFileError(path, f"missing grid node load {load:g} N, pressure "
                                         f"{pres:g} Pa: every load must appear with every "
-                                        "pressure", row=len(lines) + 1)
+                                        "pressure", row=len(lines) + 1, column=header[kl])
                 vals = nodes[(load, pres)][1]
                 for m, (_, s, _, _) in enumerate(sym_cols):
                     arrays[s][i, j] = vals[m]

@@ -203,3 +203,16 @@ def test_cli_tables_export_round_trips(tmp_path, ref):
         assert main(["tables", "export", "--out-dir", str(tmp_path), "--format", "json"]) == 0
     assert ParameterTable.read_csv(tmp_path / "hlfs_in_plane.csv") == ref.in_plane
     assert ParameterTable.read_json(tmp_path / "hlfs_out_of_plane.json") == ref.out_of_plane
+
+
+def test_every_grid_node_and_cell_centre_gives_valid_params(ref):
+    """The printed values are feasible for the dataclasses at all 9 nodes and at the 4 cell
+    centres (bilinear values of feasible corners), on soil and on rigid ground."""
+    pts = [(L, P) for L in ref.loads_N for P in ref.pressures_Pa]
+    pts += [(4500.0, 148e3), (7500.0, 148e3), (4500.0, 234e3), (7500.0, 234e3)]
+    for load, pres in pts:
+        for ground in ("soil", "rigid"):
+            p = ref.params(float(load), float(pres), ground=ground)
+            assert p.out_of_plane.k_cy > 0 and p.in_plane.k_tot < p.in_plane.k_bz
+    with pytest.raises(TypeError):
+        ref.sources["k_bz"] = "elsewhere"
