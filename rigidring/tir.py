@@ -52,9 +52,9 @@ counterpart in the rigid-ring model and is written only when given.
     ``K_SOIL``...), exact SI values as ``repr`` floats; this holds the keys MF-Swift has no slot
     for (rim mass and inertias, ``k_cx``, ``k_k``, ``R_e``, ``a``, soil springs, slip and
     relaxation values) and repeats the ones it has, so that the round trip is exact. An absent
-    ``K_SOIL`` / ``K_L_SOIL`` means rigid ground. On reading, a value present in both places
-    must agree to ``1e-9`` relative (else the file was edited in one place only: error); the
-    exact value is used. A file without ``[RIGID_RING]`` (a foreign MF-Swift file) yields what
+    ``K_SOIL`` / ``K_L_SOIL`` means rigid ground. On reading, every MF-Swift key present must
+    equal, to ``1e-9`` relative, what the ``[RIGID_RING]`` values imply (else the file was
+    edited in one place only: error naming the key's line); the exact values are used. A file without ``[RIGID_RING]`` (a foreign MF-Swift file) yields what
     the standard keys imply.
 
 References
@@ -134,6 +134,32 @@ def structural_values(p: TireParams) -> dict[str, dict[str, float]]:
             "DAMP_RESIDUAL": ip.c_vr / ip.k_vr,
         },
     }
+
+
+# (section, key) -> (symbols, function of them): what a rigid-ring set implies for each key
+_IMPLIED = {
+    ("INERTIA", "BELT_MASS"): (("m_b",), lambda m: m),
+    ("INERTIA", "BELT_IXX"): (("I_bx",), lambda i: i),
+    ("INERTIA", "BELT_IYY"): (("I_by",), lambda i: i),
+    ("STRUCTURAL", "FREQ_LONG"): (("k_bz", "m_b"), _freq),
+    ("STRUCTURAL", "FREQ_LAT"): (("k_by", "m_b"), _freq),
+    ("STRUCTURAL", "FREQ_YAW"): (("k_bgamma", "I_bx"), _freq),
+    ("STRUCTURAL", "FREQ_WINDUP"): (("k_btheta", "I_by"), _freq),
+    ("STRUCTURAL", "DAMP_LONG"): (("c_bz", "k_bz", "m_b"), _zeta),
+    ("STRUCTURAL", "DAMP_LAT"): (("c_by", "k_by", "m_b"), _zeta),
+    ("STRUCTURAL", "DAMP_YAW"): (("c_bgamma", "k_bgamma", "I_bx"), _zeta),
+    ("STRUCTURAL", "DAMP_WINDUP"): (("c_btheta", "k_btheta", "I_by"), _zeta),
+    ("STRUCTURAL", "DAMP_RESIDUAL"): (("c_vr", "k_vr"), lambda c, k: c / k),
+    ("STRUCTURAL", "LATERAL_STIFFNESS"): (("k_l",), lambda k: k),
+    ("STRUCTURAL", "LONGITUDINAL_STIFFNESS"): (
+        ("k_bx", "k_btheta", "R", "k_cx"), lambda kx, kt, r, kc: _series(kx, kt / r**2, kc)),
+    ("VERTICAL", "VERTICAL_STIFFNESS"): (("k_bz", "k_vr"), lambda a, b: _series(a, b)),
+    ("VERTICAL", "VERTICAL_DAMPING"): (
+        ("c_bz", "c_vr"), lambda a, b: a * b / (a + b) if a > 0 and b > 0 else 0.0),
+    ("DIMENSION", "UNLOADED_RADIUS"): (("R",), lambda r: r),
+    ("VERTICAL", "FNOMIN"): (("load",), lambda x: x),
+    ("OPERATING_CONDITIONS", "INFLPRES"): (("pressure",), lambda x: x),
+}
 
 
 # ------------------------------------------------------------------------- writing
@@ -396,19 +422,30 @@ class TirFile:
                 raise DataFileError(self.path, f"[{RIGID_RING_SECTION}] unknown key {key}; known: "
                                     f"{sorted(_FIELD_OF_KEY)} and LOAD, PRESSURE, SPEED",
                                     row=rr[key].line, column=key)
-        for sym, v in std.items():
-            if sym in exact and not math.isclose(v, exact[sym], rel_tol=_AGREE_RTOL,
-                                                 abs_tol=1e-300):
-                raise DataFileError(
-                    self.path, f"{sym}: the MF-Swift keys imply {v!r} but [{RIGID_RING_SECTION}] "
-                    f"{_key(sym)} (line {rr[_key(sym)].line}) says {exact[sym]!r}; the file was "
-                    "edited in one place only", row=rr[_key(sym)].line, column=_key(sym))
         out = {**std, **exact}
+        if exact:
+            self._check_agreement(out, rr)
         if "load" not in out and self.has("VERTICAL", "FNOMIN"):
             out["load"] = self.number("VERTICAL", "FNOMIN")
         if "pressure" not in out and self.has("OPERATING_CONDITIONS", "INFLPRES"):
             out["pressure"] = self.number("OPERATING_CONDITIONS", "INFLPRES")
         return out
+
+    def _check_agreement(self, v: dict, rr: dict) -> None:
+        """Every MF-Swift key present must equal what the [RIGID_RING] values imply."""
+        for (section, key), (symbols, fn) in _IMPLIED.items():
+            if not self.has(section, key) or not all(s in v and v[s] is not None
+                                                     for s in symbols):
+                continue
+            want = fn(*(v[s] for s in symbols))
+            got = self.number(section, key)
+            if abs(got - want) > _AGREE_RTOL * max(abs(got), abs(want)):
+                used = ", ".join(f"{_key(s)} (line {rr[_key(s)].line})" if _key(s) in rr
+                                 else s for s in symbols)
+                raise DataFileError(
+                    self.path, f"[{section}] {key} = {got!r} disagrees with {want!r} implied "
+                    f"by [{RIGID_RING_SECTION}] {used}; the file was edited in one place only",
+                    row=self.line(section, key), column=key)
 
     def _check_units(self) -> None:
         units = self.sections.get("UNITS", {})

@@ -138,7 +138,6 @@ def _line_of(lines, key):
     (lambda L, n: L[:n - 1] + ["K_BZ = twelve"] + L[n:], "expected a number", "K_BZ"),
     (lambda L, n: L[:n - 1] + ["K_BZ = nan"] + L[n:], "finite", "K_BZ"),
     (lambda L, n: L[:n - 1] + ["K_BZ 12.0"] + L[n:], "KEY = value", None),
-    (lambda L, n: L[:n - 1] + ["K_BZ = 1.0e7"] + L[n:], "edited in one place", "K_BZ"),
 ])
 def test_malformed_names_file_and_line(tmp_path, params, edit, match, key):
     lines = _written(tmp_path, params)
@@ -152,6 +151,29 @@ def test_malformed_names_file_and_line(tmp_path, params, edit, match, key):
     assert f"row {e.row}" in str(e)
     if key:
         assert e.column == key
+
+
+def test_edit_in_one_place_only_is_caught(tmp_path, params):
+    """Changing K_BZ in [RIGID_RING] without FREQ_LONG (or FREQ_LONG alone) contradicts
+    k_bz = BELT_MASS (2 pi FREQ_LONG)^2: refused, naming the MF-Swift key's line and K_BZ."""
+    lines = _written(tmp_path, params)
+    n = _line_of(lines, "K_BZ")
+    f = _line_of(lines, "FREQ_LONG")
+    for i, new in ((n, "K_BZ = 1.0e7"), (f, "FREQ_LONG = 80.0")):
+        p = tmp_path / "edited.tir"
+        p.write_text("\n".join(lines[:i - 1] + [new] + lines[i:]) + "\n")
+        with pytest.raises(DataFileError, match="edited in one place") as err:
+            read_tir(p).rigid_ring()
+        assert err.value.row == f and err.value.column == "FREQ_LONG"
+        assert f"K_BZ (line {n})" in str(err.value)
+
+
+def test_k_bx_different_from_k_bz_round_trips(tmp_path, params):
+    """FREQ_LONG carries k_bz; a k_bx != k_bz lives in [RIGID_RING] and survives the trip."""
+    p = params.__class__(params.in_plane.replace(k_bx=9.0e6, c_bx=1200.0),
+                         params.out_of_plane, params.condition)
+    back = read_tir(write_tir(tmp_path / "kbx.tir", p)).params()
+    assert back == p and back.in_plane.k_bx == 9.0e6
 
 
 def test_missing_section_and_key(tmp_path, params):
