@@ -276,7 +276,7 @@ def _base(header: str, allow_unitless: bool) -> str:
 
 
 def _read_csv(path: Path, allow_unitless: bool):
-    with open(path, newline="", encoding="utf-8") as fh:
+    with open(path, newline="", encoding="utf-8-sig") as fh:
         lines = list(csv.reader(fh))
     while lines and not any(c.strip() for c in lines[-1]):
         lines.pop()

@@ -427,7 +427,7 @@ class ParameterTable:
             NaN or inf, a duplicate or missing grid node.
         """
         path = Path(path)
-        with open(path, newline="", encoding="utf-8") as fh:
+        with open(path, newline="", encoding="utf-8-sig") as fh:
             lines = list(csv.reader(fh))
         while lines and not any(c.strip() for c in lines[-1]):
             lines.pop()

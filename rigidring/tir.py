@@ -491,7 +491,7 @@ def read_tir(path) -> TirFile:
         section, or an empty file.
     """
     path = Path(path)
-    with open(path, encoding="utf-8") as fh:
+    with open(path, encoding="utf-8-sig") as fh:
         lines = fh.read().splitlines()
     sections: dict[str, dict[str, _Entry]] = {}
     starts: dict[str, int] = {}

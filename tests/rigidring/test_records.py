@@ -180,3 +180,11 @@ def test_require_names_the_missing_column(tmp_path):
     assert err.value.path == str(p) and err.value.row == 1 and err.value.column == "force_N"
     with pytest.raises(DataFileError, match="expected a unit of N"):
         rec.require(deflection="N")
+
+
+def test_spreadsheet_bom_is_ignored(tmp_path):
+    """A CSV saved by a spreadsheet starts with a UTF-8 byte-order mark; t_s is still time."""
+    p = tmp_path / "bom.csv"
+    p.write_bytes("\ufefft_s,y_m\n0,1\n1,2\n".encode("utf-8"))
+    sidecar_path(p).write_text(json.dumps(_sidecar(["t_s", "y_m"])))
+    assert read_record(p).columns["t"].tolist() == [0.0, 1.0]
