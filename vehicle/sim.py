@@ -69,6 +69,7 @@ class TractorSim:
         self.wi = np.zeros((nw, K.N_WI), np.int64)
         self.wc = np.zeros((nw, K.N_WC))
         Ff, Fr = axle_static_loads(self.params)
+        self.axle_loads_static = (Ff, Fr)
         self.ws = np.zeros((nw, K.N_WS))
         for w, (n, ax, _) in enumerate(WHEELS):
             tp = (front if ax == 0 else rear).params[0].in_plane
