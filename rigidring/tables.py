@@ -149,7 +149,14 @@ class ParameterTable:
         SI unit token of symbols not in :data:`~rigidring.params.SYMBOLS` (or an explicit
         override for one that is). Default: the SYMBOLS unit.
     method : {"linear", "pchip"}
-        Default interpolation between nodes (see the module docstring).
+        Default interpolation between nodes (see the module docstring). ``"linear"`` is
+        vectorised; ``"pchip"`` builds one interpolant per query point along the load axis
+        (fine for thousands of points, slow for millions).
+
+    Notes
+    -----
+    Two tables are equal (``==``) when their axes, units and values are equal; ``name``,
+    ``meta`` and ``method`` are not compared. Node arrays are read-only.
 
     Raises
     ------
