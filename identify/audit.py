@@ -191,7 +191,8 @@ def _cond(load: float | None, pressure: float) -> dict:
 class Finding:
     """One issue in one table (or a group of tables), listing the conditions it affects.
 
-    ``expected`` and ``found`` are lists aligned with ``conditions`` (SI, ``unit``)."""
+    ``conditions`` are ``{"load_N", "pressure_kPa", "symbol"}`` (load None: all loads);
+    ``expected`` and ``found`` are lists aligned with them (SI, ``unit``)."""
 
     kind: str
     tables: list[str]
@@ -246,13 +247,21 @@ class AuditReport:
         return [f.kind for f in self.findings]
 
     def covering(self, table: str, symbol: str, load, pressure_kPa) -> list[Finding]:
-        """The findings that name this printed value (table, symbol and condition)."""
+        """The findings that name this printed value (table, symbol and condition). A finding
+        whose conditions are listed under its first symbol only (a relation between symbols,
+        e.g. a mass check) covers all its symbols at those conditions."""
         out = []
         for f in self.findings:
-            if table in f.tables and symbol in f.symbols and any(
-                    (c["load_N"] in (load, None) or load is None)
-                    and abs(c["pressure_kPa"] - pressure_kPa) < 1e-6 for c in f.conditions):
-                out.append(f)
+            if table not in f.tables or symbol not in f.symbols:
+                continue
+            own = any(c.get("symbol") == symbol for c in f.conditions)
+            for c in f.conditions:
+                if c.get("symbol") != (symbol if own else f.symbols[0]):
+                    continue
+                if (load is None or c["load_N"] in (load, None)) and \
+                        abs(c["pressure_kPa"] - pressure_kPa) < 1e-6:
+                    out.append(f)
+                    break
         return out
 
 
@@ -292,15 +301,20 @@ class _Auditor:
     # -- findings
     def add(self, kind: str, tables, symbols, message: str, cond: tuple | None = None,
             expected=None, found=None, unit_si: str = "", relation: str = "",
-            key_extra=()) -> Finding:
-        key = (kind, tuple(tables), tuple(symbols), relation, *key_extra)
+            key_extra=(), key: tuple | None = None) -> Finding:
+        """Add a condition to the finding of this issue (created on first use). ``key``
+        groups differently (several symbols or tables under one issue)."""
+        key = key or (kind, tuple(tables), tuple(symbols), relation, *key_extra)
         f = self.groups.get(key)
         if f is None:
             f = Finding(kind, list(tables), list(symbols), message, unit=unit_si,
                         relation=relation)
             self.groups[key] = f
+        else:
+            f.tables = sorted(set(f.tables) | set(tables), key=_table_key)
+            f.symbols += [s for s in symbols if s not in f.symbols]
         if cond is not None:
-            f.conditions.append(_cond(*cond))
+            f.conditions.append({**_cond(*cond), "symbol": symbols[0]})
             f.expected.append(expected if not isinstance(expected, float) else _round(expected))
             f.found.append(found if not isinstance(found, float) else _round(found))
         return f
@@ -369,10 +383,12 @@ class _Auditor:
                 self.record(dst, relation, src.si, bound, False, "unit_inconsistency")
                 self.add("unit_inconsistency", sorted({source, table}, key=_table_key),
                          [symbol], f"{symbol} is printed in {src.unit_printed} in Table "
-                         f"{source} and in {dst.unit_printed} in Table {table}: different "
-                         "dimensions for one quantity", (dst.load if dst.load is not None
-                                                         else load, dst.pressure),
-                         src.unit_si, dst.unit_si, dst.unit_si, relation)
+                         f"{source} and in {dst.unit_printed} in the summary tables: "
+                         "different dimensions for one quantity", (dst.load if dst.load
+                                                                   is not None else load,
+                                                                   dst.pressure),
+                         src.unit_si, dst.unit_si, dst.unit_si, relation,
+                         key=("unit_inconsistency", "dimension copy", source, symbol))
                 continue
             if abs(dst.si - src.si) <= bound:
                 self.record(dst, relation, src.si, bound, True)
@@ -384,11 +400,13 @@ class _Auditor:
                          expected=src.si, found=dst.si, unit_si=dst.unit_si,
                          relation="repeats another row")
                 continue
+            group = None
             if _is_unit_slip(dst.si, src.si, bound):
                 kind = "unit_inconsistency"
-                text = (f"{symbol}: Table {source} prints {src.value:g} {src.unit_printed}, "
-                        f"Table {table} the same number in {dst.unit_printed}: a factor "
-                        f"{dst.si / src.si:.0f} apart")
+                text = (f"Table {table} prints the numbers of Table {source} in "
+                        f"{dst.unit_printed} where Table {source} has {src.unit_printed}: a "
+                        f"factor {dst.si / src.si:.0f} apart")
+                group = (kind, "unit slip copy", table, source, dst.unit_printed)
             else:
                 kind = "cross_table_mismatch"
                 text = (f"{symbol} in Table {table} differs from Table {source} beyond the "
@@ -396,7 +414,7 @@ class _Auditor:
             self.record(dst, relation, src.si, bound, False, kind)
             self.add(kind, sorted({source, table}, key=_table_key), [symbol], text,
                      (dst.load if dst.load is not None else load, dst.pressure),
-                     src.si, dst.si, dst.unit_si, relation)
+                     src.si, dst.si, dst.unit_si, relation, key=group)
 
 
 def _table_key(t: str):
@@ -451,9 +469,10 @@ def _check_units(a: _Auditor) -> None:
         if v.unit_si != expected:
             by_symbol.setdefault((v.table, v.symbol), []).append(v)
             a.add("unit_inconsistency", [v.table], [v.symbol],
-                  f"{v.symbol} in Table {v.table} is printed in {v.unit_printed} "
-                  f"({v.unit_si}); its dimension is {expected}",
-                  (v.load, v.pressure), expected, v.unit_si, v.unit_si, "dimension")
+                  f"Table {v.table} prints a quantity of dimension {expected} in "
+                  f"{v.unit_printed} ({v.unit_si})",
+                  (v.load, v.pressure), expected, v.unit_si, v.unit_si, "dimension",
+                  key=("unit_inconsistency", "dimension", v.table, v.unit_si, expected))
 
 
 def _check_copy_errors(a: _Auditor) -> None:

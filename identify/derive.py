@@ -605,3 +605,214 @@ def iter_derived_columns(rows: Iterable[Mapping]) -> list[str]:
             if k not in ("load_N", "pressure_Pa", "notes") and k not in cols:
                 cols.append(k)
     return cols
+
+
+# ---------------------------------------------------------------------------- file inputs
+def _si_entry(key: str, value, where: str, allowed: Mapping[str, tuple[str, str]]):
+    """``name_unit`` key -> (symbol, SI value), checked against ``allowed``."""
+    from rigidring.units import UnitError, split_column
+
+    try:
+        symbol, token = split_column(key)
+    except UnitError as exc:
+        raise ValueError(f"{where}: {exc}") from None
+    if symbol not in allowed:
+        raise ValueError(f"{where}: unknown input {symbol!r} (key {key!r}); known: "
+                         f"{', '.join(sorted(allowed))}")
+    u = unit(token)
+    if u.si != allowed[symbol][0]:
+        raise ValueError(f"{where}: key {key!r} is in {token!r} ({u.si}), but {symbol} is in "
+                         f"{allowed[symbol][0]}: use e.g. {symbol}_{allowed[symbol][0]}")
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ValueError(f"{where}: key {key!r} must be a finite number, got {value!r}")
+    return symbol, float(value) * u.factor
+
+
+_AXES = {"load": ("N", "vertical load"), "pressure": ("Pa", "inflation pressure")}
+
+
+def read_inputs_json(path) -> tuple[dict, dict]:
+    """Read identification outputs from a JSON file; returns ``(inputs, masses)`` in SI.
+
+    Format (every key ``name_unit``; any known unit of the right dimension is accepted)::
+
+        {"masses": {"m_b_kg": 37.2, "m_a_kg": 30.0, "I_by_kg_m2": 5.586, ...},
+         "common": {"zeta_vertical_1": 0.05, "F_l_N": 1500},
+         "conditions": [{"load_N": 3000, "pressure_kPa": 103,
+                         "k_tot_kN_per_m": 525.9, "f_Hz": 45.3, ...}, ...]}
+
+    ``common`` entries apply to every condition (a condition's own entry wins). ``masses`` may
+    be absent (then pass them separately).
+
+    Raises
+    ------
+    rigidring.errors.DataFileError
+        Not JSON, no ``conditions``, an unknown key or unit, a wrong dimension, NaN, or a
+        condition without load or pressure; naming the file and the entry.
+    """
+    import json
+    from pathlib import Path
+
+    from rigidring.errors import DataFileError
+
+    path = Path(path)
+    try:
+        with open(path, encoding="utf-8") as fh:
+            doc = json.load(fh)
+    except json.JSONDecodeError as exc:
+        raise DataFileError(path, f"not valid JSON: {exc}") from None
+    if not isinstance(doc, dict) or not isinstance(doc.get("conditions"), list) \
+            or not doc["conditions"]:
+        raise DataFileError(path, "expected an object with a non-empty list 'conditions' "
+                            "(and optional 'masses', 'common')")
+    try:
+        masses = dict(_si_entry(k, v, "masses", MASSES) for k, v in
+                      (doc.get("masses") or {}).items())
+        common = dict(_si_entry(k, v, "common", INPUTS) for k, v in
+                      (doc.get("common") or {}).items())
+        inputs: dict = {}
+        for i, cond in enumerate(doc["conditions"]):
+            where = f"conditions[{i}]"
+            if not isinstance(cond, dict):
+                raise ValueError(f"{where}: expected an object")
+            axes, vals = {}, dict(common)
+            for k, v in cond.items():
+                if k.split("_", 1)[0] in _AXES and k.split("_", 1)[0] not in axes \
+                        and not k.startswith(("pressure_sinkage",)):
+                    sym, x = _si_entry(k, v, where, _AXES)
+                    axes[sym] = x
+                else:
+                    sym, x = _si_entry(k, v, where, INPUTS)
+                    vals[sym] = x
+            missing = [a for a in _AXES if a not in axes]
+            if missing:
+                raise ValueError(f"{where}: missing {', '.join(m + '_<unit>' for m in missing)} "
+                                 "(e.g. load_N, pressure_kPa)")
+            key = (axes["load"], axes["pressure"])
+            if key in inputs:
+                raise ValueError(f"{where}: duplicate condition {key}")
+            inputs[key] = vals
+    except ValueError as exc:
+        raise DataFileError(path, str(exc)) from None
+    return inputs, masses
+
+
+# record kind -> (procedure, decay suffix or None, {procedure symbol: derive input})
+_RECORD_KINDS = {
+    "vertical_stiffness": ("vertical_stiffness_ramp", None, {"k_tot": "k_tot"}),
+    "drum_cleat": ("drum_cleat_first_mode", None, {"f": "f"}),
+    "rotational_step_release": ("rotational_step_release", "btheta", {"k_btheta": "k_btheta"}),
+    "translational_step_release": ("translational_step_release", "by", {"k_by": "k_by"}),
+    "camber_step_release": ("camber_step_release", "bgamma", {"k_bgamma": "k_bgamma"}),
+    "lateral_step_release": ("lateral_stiffness_rigid", "l", {"k_l": "k_l"}),
+    "lateral_step_release_soil": ("lateral_stiffness_soil", "l_soil",
+                                  {"k_l_tot_soil": "k_l_tot_soil"}),
+    "soil_vertical_stiffness": ("soil_vertical_stiffness", None, {"k_soil": "k_soil"}),
+    "slip_sweep": ("longitudinal_slip_sweep", None, {"k_k": "k_k_soil"}),
+    "cornering_sweep": ("cornering_sweep", None, {"k_f": "k_f_soil", "k_M": "k_M_soil"}),
+    "rolling_resistance": ("rolling_resistance", None, {"rrc": "RRC_soil"}),
+}
+
+
+def records_to_inputs(directory, masses: Mapping[str, float]) -> dict:
+    """Run the identification procedure of every test record in ``directory`` (CSV + JSON
+    sidecar, :mod:`rigidring.records`) and collect the outputs per condition as
+    :func:`derive_tables` inputs.
+
+    The record's ``kind`` selects the procedure (:data:`_RECORD_KINDS`); its ``condition``
+    (``load_N``, ``pressure_Pa``) the row. Free decays contribute ``zeta_X`` and ``omega_n_X``
+    (mass-free), so that the damping is formed by :func:`derive_tables` with the masses given
+    there. The step-release procedures are given the oscillating mass from ``masses``
+    (``I_by``, ``m_translational``, ``I_bx``, ``m_wheel``). Slip sweeps take ``radius_m`` from
+    the rig, and ``contact_half_length_m``, ``tread_speed_m_per_s``, ``effective_radius_m``
+    when present; the soil lateral test takes ``k_l`` from the rigid-ground record of the same
+    condition. ``zeta_vertical`` is not measured by these records: give it in ``common``.
+
+    Raises
+    ------
+    ValueError
+        An empty directory, a record of unknown kind or without load and pressure, two
+        records of one kind at one condition; record errors name the file.
+    """
+    from pathlib import Path
+
+    from rigidring.records import read_record
+
+    from . import procedures as P
+
+    directory = Path(directory)
+    if not directory.is_dir():
+        raise ValueError(f"{directory}: not a directory")
+    paths = sorted(p for p in directory.glob("*.csv") if p.with_suffix(".json").is_file())
+    if not paths:
+        raise ValueError(f"{directory}: no test records (CSV files with a JSON sidecar)")
+    recs = []
+    for path in paths:
+        rec = read_record(path)
+        if rec.kind not in _RECORD_KINDS:
+            raise ValueError(f"{path}: record kind {rec.kind!r} is not used by the derivation "
+                             f"chain (known: {', '.join(sorted(_RECORD_KINDS))})")
+        cond = rec.condition
+        if "load_N" not in cond or "pressure_Pa" not in cond:
+            raise ValueError(f"{path}: the sidecar's condition needs load and pressure")
+        recs.append((path, rec, (float(cond["load_N"]), float(cond["pressure_Pa"]))))
+    # rigid-ground lateral tests first: the soil test needs their k_l
+    recs.sort(key=lambda t: t[1].kind == "lateral_step_release_soil")
+    out: dict = {}
+    seen: set = set()
+    for path, rec, key in recs:
+        if (rec.kind, key) in seen:
+            raise ValueError(f"{path}: a second {rec.kind!r} record at load {key[0]:g} N, "
+                             f"pressure {key[1]:g} Pa")
+        seen.add((rec.kind, key))
+        vals = out.setdefault(key, {})
+        col = rec.columns
+        name, x, mapping = _RECORD_KINDS[rec.kind]
+        func = getattr(P, name)
+        rig = rec.rig
+
+        def need(c, path=path):
+            if c not in col:
+                raise ValueError(f"{path}: record has no column {c!r} (has "
+                                 f"{', '.join(col)})")
+            return col[c]
+        if rec.kind == "vertical_stiffness":
+            r = func(need("deflection"), need("force"))
+        elif rec.kind == "drum_cleat":
+            r = func(rec.t, need("force"), drum_speed_rad_per_s=float(rig["drum_speed_rad_per_s"]),
+                     drum_radius_m=rig.get("drum_radius_m"), wheel_radius_m=rig.get("wheel_radius_m"))
+        elif rec.kind in ("rotational_step_release", "camber_step_release"):
+            angle = "theta" if x == "btheta" else "gamma"
+            r = func(rec.t, need("moment"), need(angle),
+                     inertia_kg_m2=_need(masses, _DECAY[x][1], "masses"))
+        elif rec.kind in ("translational_step_release", "lateral_step_release"):
+            r = func(rec.t, need("force"), need("y"), mass_kg=_need(masses, _DECAY[x][1], "masses"))
+        elif rec.kind == "lateral_step_release_soil":
+            k_l = vals.get("k_l", rig.get("k_l_N_per_m"))
+            if k_l is None:
+                raise ValueError(f"{path}: no rigid-ground lateral record at this condition and "
+                                 "no rig k_l_N_per_m")
+            r = func(rec.t, need("force"), need("y"), mass_kg=_need(masses, "m_wheel", "masses"),
+                     k_l_N_per_m=float(k_l))
+        elif rec.kind == "soil_vertical_stiffness":
+            r = func(need("sinkage"), need("force"))
+        elif rec.kind == "slip_sweep":
+            if "radius_m" not in rig:
+                raise ValueError(f"{path}: slip sweep needs rig radius_m")
+            r = func(need("v"), need("omega"), need("fx"), radius_m=float(rig["radius_m"]))
+            if "contact_half_length_m" in rig:
+                vals["2a_soil"] = 2.0 * float(rig["contact_half_length_m"])
+            if "tread_speed_m_per_s" in rig:
+                vals["v_tr"] = float(rig["tread_speed_m_per_s"])
+            if "effective_radius_m" in rig:
+                vals["R_e_soil"] = float(rig["effective_radius_m"])
+        elif rec.kind == "cornering_sweep":
+            r = func(need("alpha"), need("fy"), col.get("mz"))
+        else:
+            r = func(rec.t, need("fx"), need("fz"))
+        for sym, target in mapping.items():
+            if sym in r:
+                vals[target] = float(r[sym])
+        if x is not None:
+            vals[f"zeta_{x}"], vals[f"omega_n_{x}"] = float(r["zeta"]), float(r["omega_n"])
+    return out
