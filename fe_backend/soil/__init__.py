@@ -1,0 +1,15 @@
+"""SPH soil: elastic-perfectly plastic Drucker-Prager soil in weakly compressible SPH.
+
+Public names: :class:`SoilCard`, :class:`StudyCard`, :func:`load_study_cards` (material cards),
+:class:`SoilParticles`, :func:`lattice_block` (particle state), :class:`Box` (rigid box),
+:class:`SPHSettings`, :class:`SPHSolver` (the solver). The kernels are in
+``fe_backend/_kernels/sph_*.py``.
+"""
+
+from .box import FACES, Box
+from .materials import SoilCard, StudyCard, drucker_prager_constants, load_study_cards
+from .particles import SoilParticles, lattice_block
+from .solver import SPHSettings, SPHSolver
+
+__all__ = ["FACES", "Box", "SoilCard", "StudyCard", "drucker_prager_constants",
+           "load_study_cards", "SoilParticles", "lattice_block", "SPHSettings", "SPHSolver"]

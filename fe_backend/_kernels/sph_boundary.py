@@ -1,0 +1,121 @@
+"""Rigid box walls of the SPH soil by mirror (ghost) particles.
+
+Each soil particle within ``reach`` (m) of a wall face gets a ghost mirrored through that face
+(and through the edges and the corner where several faces are near: up to 7 ghosts). A ghost
+carries its parent's mass and density, the parent's velocity reflected (free-slip face: normal
+component reversed; no-slip face: all components reversed, v_g = 2 v_wall - v with v_wall = 0),
+and the parent's stress reflected (R sigma R, R the reflection), with the normal stress
+continued linearly through the wall by the body force so that a column at rest is in
+equilibrium up to the wall: sigma_g^{aa} = sigma^{aa} - rho g^a (x_g^a - x^a)
+(the stress form of Adami et al. 2012, Eq. 27, for a wall at rest).
+
+A ghost's code packs, for axes 0, 1, 2, a digit 0 (not mirrored), 1 (mirrored through the
+low face), 2 (through the high face): code = c_0 + 3 c_1 + 9 c_2.
+
+References
+----------
+Libersky, L.D., Petschek, A.G., Carney, T.C., Hipp, J.R., Allahdadi, F.A. (1993). High strain
+Lagrangian hydrodynamics. J. Comput. Phys. 109, 67-75 (ghost particles).
+Adami, S., Hu, X.Y., Adams, N.A. (2012). A generalized wall boundary condition for smoothed
+particle hydrodynamics. J. Comput. Phys. 231, 7057-7075.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rigidring._jit import njit_parallel, njit_serial, prange
+
+__all__ = ["make_ghosts", "update_ghosts"]
+
+
+@njit_serial
+def _near(xi, lo, hi, wall_lo, wall_hi, reach):
+    """Per axis: 1 near a low wall, 2 near a high wall, 0 otherwise (3,)."""
+    near = np.zeros(3, dtype=np.int64)
+    for a in range(3):
+        if wall_lo[a] != 0 and xi[a] - lo[a] < reach:
+            near[a] = 1
+        elif wall_hi[a] != 0 and hi[a] - xi[a] < reach:
+            near[a] = 2
+    return near
+
+
+@njit_serial
+def make_ghosts(x, n_real, lo, hi, wall_lo, wall_hi, reach):
+    """Ghost parents (int64) and codes (int64) of the first ``n_real`` particles of ``x``,
+    in parent order. ``lo``, ``hi`` (3,) m box corners; ``wall_lo``, ``wall_hi`` (3,) int 0/1
+    face present; ``reach`` (m) distance within which a face is mirrored."""
+    total = 0
+    for i in range(n_real):
+        near = _near(x[i], lo, hi, wall_lo, wall_hi, reach)
+        k = 1
+        for a in range(3):
+            if near[a] != 0:
+                k *= 2
+        total += k - 1
+    parent = np.empty(total, dtype=np.int64)
+    code = np.empty(total, dtype=np.int64)
+    g = 0
+    for i in range(n_real):
+        near = _near(x[i], lo, hi, wall_lo, wall_hi, reach)
+        for mask in range(1, 8):
+            ok = True
+            c = 0
+            mult = 1
+            for a in range(3):
+                if (mask >> a) & 1:
+                    if near[a] == 0:
+                        ok = False
+                        break
+                    c += near[a] * mult
+                mult *= 3
+            if ok:
+                parent[g] = i
+                code[g] = c
+                g += 1
+    return parent, code
+
+
+@njit_parallel
+def update_ghosts(n_real, parent, code, x, v, m, rho, sigma, lo, hi, noslip_lo, noslip_hi,
+                  gravity):
+    """Write ghosts ``n_real + g`` of ``x``, ``v``, ``m``, ``rho``, ``sigma`` from their parents
+    (see the module docstring). ``gravity`` (3,) m/s^2."""
+    n_g = parent.shape[0]
+    for g in prange(n_g):
+        i = parent[g]
+        k = n_real + g
+        c = code[g]
+        for a in range(3):
+            x[k, a] = x[i, a]
+            v[k, a] = v[i, a]
+        for q in range(6):
+            sigma[k, q] = sigma[i, q]
+        m[k] = m[i]
+        rho[k] = rho[i]
+        noslip = False
+        for a in range(3):
+            d = c % 3
+            c //= 3
+            if d == 0:
+                continue
+            wall = lo[a] if d == 1 else hi[a]
+            x[k, a] = 2.0 * wall - x[i, a]
+            v[k, a] = -v[k, a]
+            if (d == 1 and noslip_lo[a] != 0) or (d == 2 and noslip_hi[a] != 0):
+                noslip = True
+            # reflection flips the shear components with exactly one index a
+            if a == 0:
+                sigma[k, 3] = -sigma[k, 3]
+                sigma[k, 4] = -sigma[k, 4]
+            elif a == 1:
+                sigma[k, 3] = -sigma[k, 3]
+                sigma[k, 5] = -sigma[k, 5]
+            else:
+                sigma[k, 4] = -sigma[k, 4]
+                sigma[k, 5] = -sigma[k, 5]
+            sigma[k, a] -= rho[i] * gravity[a] * (x[k, a] - x[i, a])
+        if noslip:
+            for a in range(3):
+                v[k, a] = -v[i, a]

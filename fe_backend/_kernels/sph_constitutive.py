@@ -1,0 +1,223 @@
+"""Elastic-perfectly plastic Drucker-Prager soil: stress update and artificial stress kernels.
+
+Stress in Voigt order (xx, yy, zz, xy, xz, yz), tension positive (Pa). One step of length
+``dt`` (s) from the velocity gradient L (dv^a/dx^b) of :mod:`sph_rates`:
+
+1. Elastic predictor with the Jaumann rate (Bui et al. 2008, Eq. 29 without the plastic term):
+   sigma* = sigma + dt (W sigma - sigma W + 2 G dev(D) + K tr(D) I),
+   D = (L + L^T) / 2, W = (L - L^T) / 2.
+2. Return mapping onto f = sqrt(J2) + alpha_phi I1 - k_c = 0 with the non-associated potential
+   g = sqrt(J2) + alpha_psi I1: if f(sigma*) > 0, dgamma = f / (G + 9 K alpha_phi alpha_psi),
+   s = s* (1 - G dgamma / sqrt(J2*)), I1 = I1* - 9 K alpha_psi dgamma (closed form for a cone;
+   de Souza Neto et al. 2008, Sec. 8.3.3). A return past the apex, or a trial state beyond the
+   apex in tension (I1* > k_c / alpha_phi), goes to the apex s = 0, I1 = k_c / alpha_phi
+   (Bui et al. 2008's tension-cracking treatment).
+
+Drucker-Prager is matched to Mohr-Coulomb (c, phi) in plane strain (Bui et al. 2008, Eq. 22):
+alpha_phi = tan(phi) / sqrt(9 + 12 tan^2 phi), k_c = 3 c / sqrt(9 + 12 tan^2 phi), and alpha_psi
+alike with psi.
+
+References
+----------
+Bui, H.H., Fukagawa, R., Sako, K., Ohno, S. (2008). Int. J. Numer. Anal. Meth. Geomech. 32,
+1537-1570.
+de Souza Neto, E.A., Peric, D., Owen, D.R.J. (2008). Computational Methods for Plasticity.
+Wiley, Sec. 8.3.
+Monaghan, J.J. (2000). SPH without a tensile instability. J. Comput. Phys. 159, 290-311.
+Gray, J.P., Monaghan, J.J., Swift, R.P. (2001). Comput. Methods Appl. Mech. Eng. 190, 6641.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from rigidring._jit import njit_parallel, njit_serial, prange
+
+__all__ = ["dp_return", "update_stress", "artificial_stress", "eig_sym3"]
+
+
+@njit_serial
+def dp_return(s, bulk, shear, alpha_phi, alpha_psi, k_c):
+    """Return the trial stress ``s`` (6,) Pa onto the Drucker-Prager cone in place; returns
+    the plastic multiplier dgamma (1) (0 for an elastic state, -1 for an apex return)."""
+    i1 = s[0] + s[1] + s[2]
+    p = i1 / 3.0
+    d0 = s[0] - p
+    d1 = s[1] - p
+    d2 = s[2] - p
+    j2 = 0.5 * (d0 * d0 + d1 * d1 + d2 * d2) + s[3] * s[3] + s[4] * s[4] + s[5] * s[5]
+    sj2 = math.sqrt(j2)
+    f = sj2 + alpha_phi * i1 - k_c
+    if f <= 0.0:
+        return 0.0
+    if alpha_phi > 0.0 and i1 > k_c / alpha_phi:
+        pa = k_c / (3.0 * alpha_phi)
+        s[0] = pa
+        s[1] = pa
+        s[2] = pa
+        s[3] = 0.0
+        s[4] = 0.0
+        s[5] = 0.0
+        return -1.0
+    dgamma = f / (shear + 9.0 * bulk * alpha_phi * alpha_psi)
+    sj2_new = sj2 - shear * dgamma
+    if sj2_new < 0.0 and alpha_phi > 0.0:
+        pa = k_c / (3.0 * alpha_phi)
+        s[0] = pa
+        s[1] = pa
+        s[2] = pa
+        s[3] = 0.0
+        s[4] = 0.0
+        s[5] = 0.0
+        return -1.0
+    scale = sj2_new / sj2 if sj2 > 0.0 else 0.0
+    p_new = (i1 - 9.0 * bulk * alpha_psi * dgamma) / 3.0
+    s[0] = p_new + d0 * scale
+    s[1] = p_new + d1 * scale
+    s[2] = p_new + d2 * scale
+    s[3] *= scale
+    s[4] *= scale
+    s[5] *= scale
+    return dgamma
+
+
+@njit_parallel
+def update_stress(n_real, sigma, grad_v, dt, bulk, shear, alpha_phi, alpha_psi, k_c, plastic,
+                  yielded):
+    """Advance ``sigma`` (n, 6) Pa of the first ``n_real`` particles by ``dt`` (s) from
+    ``grad_v`` (n, 9) 1/s (Jaumann elastic predictor, then the Drucker-Prager return if
+    ``plastic`` is 1). ``yielded`` (n,) int8 is set to 1 where the return was plastic."""
+    for i in prange(n_real):
+        l00 = grad_v[i, 0]
+        l01 = grad_v[i, 1]
+        l02 = grad_v[i, 2]
+        l10 = grad_v[i, 3]
+        l11 = grad_v[i, 4]
+        l12 = grad_v[i, 5]
+        l20 = grad_v[i, 6]
+        l21 = grad_v[i, 7]
+        l22 = grad_v[i, 8]
+        # strain rate D and spin W = (L - L^T)/2
+        e00 = l00
+        e11 = l11
+        e22 = l22
+        e01 = 0.5 * (l01 + l10)
+        e02 = 0.5 * (l02 + l20)
+        e12 = 0.5 * (l12 + l21)
+        w01 = 0.5 * (l01 - l10)
+        w02 = 0.5 * (l02 - l20)
+        w12 = 0.5 * (l12 - l21)
+        s00 = sigma[i, 0]
+        s11 = sigma[i, 1]
+        s22 = sigma[i, 2]
+        s01 = sigma[i, 3]
+        s02 = sigma[i, 4]
+        s12 = sigma[i, 5]
+        # (W s - s W)_ab with W antisymmetric: w10 = -w01 etc.
+        r00 = 2.0 * (w01 * s01 + w02 * s02)
+        r11 = 2.0 * (-w01 * s01 + w12 * s12)
+        r22 = 2.0 * (-w02 * s02 - w12 * s12)
+        r01 = w01 * s11 + w02 * s12 - s00 * w01 + s02 * w12
+        r02 = w01 * s12 + w02 * s22 - s00 * w02 - s01 * w12
+        r12 = -w01 * s02 + w12 * s22 - s01 * w02 - s11 * w12
+        tr = e00 + e11 + e22
+        lam = bulk * tr - 2.0 * shear * tr / 3.0
+        t = np.empty(6)
+        t[0] = s00 + dt * (r00 + 2.0 * shear * e00 + lam)
+        t[1] = s11 + dt * (r11 + 2.0 * shear * e11 + lam)
+        t[2] = s22 + dt * (r22 + 2.0 * shear * e22 + lam)
+        t[3] = s01 + dt * (r01 + 2.0 * shear * e01)
+        t[4] = s02 + dt * (r02 + 2.0 * shear * e02)
+        t[5] = s12 + dt * (r12 + 2.0 * shear * e12)
+        yielded[i] = 0
+        if plastic != 0:
+            if dp_return(t, bulk, shear, alpha_phi, alpha_psi, k_c) != 0.0:
+                yielded[i] = 1
+        for k in range(6):
+            sigma[i, k] = t[k]
+
+
+@njit_serial
+def eig_sym3(a00, a11, a22, a01, a02, a12):
+    """Eigenvalues (3,) and eigenvectors (3, 3; column k for value k) of a symmetric 3x3
+    matrix by cyclic Jacobi rotations (Golub & Van Loan 2013, Alg. 8.5.3)."""
+    a = np.empty((3, 3))
+    a[0, 0] = a00
+    a[1, 1] = a11
+    a[2, 2] = a22
+    a[0, 1] = a01
+    a[1, 0] = a01
+    a[0, 2] = a02
+    a[2, 0] = a02
+    a[1, 2] = a12
+    a[2, 1] = a12
+    q = np.eye(3)
+    scale = abs(a00) + abs(a11) + abs(a22) + abs(a01) + abs(a02) + abs(a12)
+    for _sweep in range(30):
+        off = abs(a[0, 1]) + abs(a[0, 2]) + abs(a[1, 2])
+        if off <= 1e-15 * scale:
+            break
+        for pq in range(3):
+            p = 0 if pq < 2 else 1
+            r = 1 if pq == 0 else 2
+            apq = a[p, r]
+            if apq == 0.0:
+                continue
+            theta = (a[r, r] - a[p, p]) / (2.0 * apq)
+            tt = (1.0 if theta >= 0.0 else -1.0) / (abs(theta) + math.sqrt(theta * theta + 1.0))
+            c = 1.0 / math.sqrt(tt * tt + 1.0)
+            sn = tt * c
+            for k in range(3):
+                akp = a[k, p]
+                akr = a[k, r]
+                a[k, p] = c * akp - sn * akr
+                a[k, r] = sn * akp + c * akr
+            for k in range(3):
+                apk = a[p, k]
+                ark = a[r, k]
+                a[p, k] = c * apk - sn * ark
+                a[r, k] = sn * apk + c * ark
+            for k in range(3):
+                qkp = q[k, p]
+                qkr = q[k, r]
+                q[k, p] = c * qkp - sn * qkr
+                q[k, r] = sn * qkp + c * qkr
+    lam = np.empty(3)
+    for k in range(3):
+        lam[k] = a[k, k]
+    return lam, q
+
+
+@njit_parallel
+def artificial_stress(n, sigma, rho, eps, rstress):
+    """Monaghan (2000) artificial stress R (n, 6) (Pa m^6/kg^2) from ``sigma`` (n, 6) Pa and
+    ``rho`` (n,) kg/m^3: in principal axes R'_k = -eps sigma'_k / rho^2 where sigma'_k > 0,
+    else 0, rotated back. A Gershgorin test skips the eigen-solve of compressive states."""
+    for i in prange(n):
+        s0 = sigma[i, 0]
+        s1 = sigma[i, 1]
+        s2 = sigma[i, 2]
+        s3 = sigma[i, 3]
+        s4 = sigma[i, 4]
+        s5 = sigma[i, 5]
+        b0 = s0 + abs(s3) + abs(s4)
+        b1 = s1 + abs(s3) + abs(s5)
+        b2 = s2 + abs(s4) + abs(s5)
+        if b0 <= 0.0 and b1 <= 0.0 and b2 <= 0.0:
+            for k in range(6):
+                rstress[i, k] = 0.0
+            continue
+        lam, q = eig_sym3(s0, s1, s2, s3, s4, s5)
+        c = -eps / (rho[i] * rho[i])
+        rp = np.zeros(3)
+        for k in range(3):
+            if lam[k] > 0.0:
+                rp[k] = c * lam[k]
+        rstress[i, 0] = q[0, 0] * q[0, 0] * rp[0] + q[0, 1] * q[0, 1] * rp[1] + q[0, 2] * q[0, 2] * rp[2]
+        rstress[i, 1] = q[1, 0] * q[1, 0] * rp[0] + q[1, 1] * q[1, 1] * rp[1] + q[1, 2] * q[1, 2] * rp[2]
+        rstress[i, 2] = q[2, 0] * q[2, 0] * rp[0] + q[2, 1] * q[2, 1] * rp[1] + q[2, 2] * q[2, 2] * rp[2]
+        rstress[i, 3] = q[0, 0] * q[1, 0] * rp[0] + q[0, 1] * q[1, 1] * rp[1] + q[0, 2] * q[1, 2] * rp[2]
+        rstress[i, 4] = q[0, 0] * q[2, 0] * rp[0] + q[0, 1] * q[2, 1] * rp[1] + q[0, 2] * q[2, 2] * rp[2]
+        rstress[i, 5] = q[1, 0] * q[2, 0] * rp[0] + q[1, 1] * q[2, 1] * rp[1] + q[1, 2] * q[2, 2] * rp[2]

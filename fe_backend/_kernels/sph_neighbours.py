@@ -1,0 +1,192 @@
+"""Cell-list neighbour search of the SPH soil (Numba kernels over flat arrays).
+
+The domain ``[lo, lo + ncell * cell)`` is cut into cubic cells of edge ``cell`` (m), at least the
+search radius ``r_search = 2 h + skin``; a particle outside is clamped into the boundary cell
+(the distance test keeps the result exact). Particles are counting-sorted by cell (stable, so
+the order is deterministic), and each particle's neighbours within ``r_search`` are stored in
+compressed rows (``start[i]:start[i+1]`` of ``nbr``), visiting the 27 cells in a fixed order.
+Every pass over particles is a ``prange`` loop that writes only its own row: results do not
+depend on the thread count.
+
+References
+----------
+Allen, M.P., Tildesley, D.J. (1987). Computer Simulation of Liquids, Sec. 5.3 (cell lists,
+Verlet lists with a skin).
+Dominguez, J.M., Crespo, A.J.C., Gomez-Gesteira, M. (2011). Neighbour lists in smoothed
+particle hydrodynamics. Int. J. Numer. Meth. Fluids 67, 2026-2042.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rigidring._jit import njit_parallel, njit_serial, prange
+
+__all__ = ["cell_index", "sort_by_cell", "bin_particles", "build_neighbour_list",
+           "max_displacement_sq", "count_within"]
+
+
+@njit_serial
+def _cell_coord(xa, lo, cell, n):
+    c = int(np.floor((xa - lo) / cell))
+    if c < 0:
+        return 0
+    if c >= n:
+        return n - 1
+    return c
+
+
+@njit_parallel
+def cell_index(x, lo, cell, ncell):
+    """Linear cell index of every particle; ``x`` (n, 3) m, ``lo`` (3,) m, ``ncell`` (3,)."""
+    n = x.shape[0]
+    out = np.empty(n, dtype=np.int64)
+    for i in prange(n):
+        cx = _cell_coord(x[i, 0], lo[0], cell, ncell[0])
+        cy = _cell_coord(x[i, 1], lo[1], cell, ncell[1])
+        cz = _cell_coord(x[i, 2], lo[2], cell, ncell[2])
+        out[i] = (cz * ncell[1] + cy) * ncell[0] + cx
+    return out
+
+
+@njit_serial
+def sort_by_cell(cid, n_cells):
+    """Stable counting sort: returns ``order`` (particles listed cell by cell) and
+    ``cell_start`` (n_cells + 1) such that cell ``c`` holds ``order[cell_start[c]:cell_start[c+1]]``."""
+    n = cid.shape[0]
+    count = np.zeros(n_cells + 1, dtype=np.int64)
+    for i in range(n):
+        count[cid[i] + 1] += 1
+    for c in range(n_cells):
+        count[c + 1] += count[c]
+    cell_start = count.copy()
+    fill = count[:n_cells].copy()
+    order = np.empty(n, dtype=np.int64)
+    for i in range(n):
+        c = cid[i]
+        order[fill[c]] = i
+        fill[c] += 1
+    return order, cell_start
+
+
+@njit_parallel
+def bin_particles(x, lo, cell, ncell):
+    """Cell index, order and cell starts of all particles of ``x`` (see :func:`sort_by_cell`)."""
+    cid = cell_index(x, lo, cell, ncell)
+    n_cells = ncell[0] * ncell[1] * ncell[2]
+    order, cell_start = sort_by_cell(cid, n_cells)
+    return cid, order, cell_start
+
+
+@njit_serial
+def _count_row(i, x, cid, order, cell_start, ncell, r2):
+    c = cid[i]
+    cx = c % ncell[0]
+    cy = (c // ncell[0]) % ncell[1]
+    cz = c // (ncell[0] * ncell[1])
+    k = 0
+    for dz in range(-1, 2):
+        z = cz + dz
+        if z < 0 or z >= ncell[2]:
+            continue
+        for dy in range(-1, 2):
+            y = cy + dy
+            if y < 0 or y >= ncell[1]:
+                continue
+            for dx in range(-1, 2):
+                xx = cx + dx
+                if xx < 0 or xx >= ncell[0]:
+                    continue
+                cc = (z * ncell[1] + y) * ncell[0] + xx
+                for p in range(cell_start[cc], cell_start[cc + 1]):
+                    j = order[p]
+                    if j == i:
+                        continue
+                    d0 = x[i, 0] - x[j, 0]
+                    d1 = x[i, 1] - x[j, 1]
+                    d2 = x[i, 2] - x[j, 2]
+                    if d0 * d0 + d1 * d1 + d2 * d2 < r2:
+                        k += 1
+    return k
+
+
+@njit_serial
+def _fill_row(i, x, cid, order, cell_start, ncell, r2, nbr, at):
+    c = cid[i]
+    cx = c % ncell[0]
+    cy = (c // ncell[0]) % ncell[1]
+    cz = c // (ncell[0] * ncell[1])
+    k = at
+    for dz in range(-1, 2):
+        z = cz + dz
+        if z < 0 or z >= ncell[2]:
+            continue
+        for dy in range(-1, 2):
+            y = cy + dy
+            if y < 0 or y >= ncell[1]:
+                continue
+            for dx in range(-1, 2):
+                xx = cx + dx
+                if xx < 0 or xx >= ncell[0]:
+                    continue
+                cc = (z * ncell[1] + y) * ncell[0] + xx
+                for p in range(cell_start[cc], cell_start[cc + 1]):
+                    j = order[p]
+                    if j == i:
+                        continue
+                    d0 = x[i, 0] - x[j, 0]
+                    d1 = x[i, 1] - x[j, 1]
+                    d2 = x[i, 2] - x[j, 2]
+                    if d0 * d0 + d1 * d1 + d2 * d2 < r2:
+                        nbr[k] = j
+                        k += 1
+
+
+@njit_parallel
+def build_neighbour_list(x, n_dest, lo, cell, ncell, r_search):
+    """Neighbours within ``r_search`` (m) of the first ``n_dest`` particles of ``x`` (n, 3),
+    searched among all particles of ``x``. Returns ``start`` (n_dest + 1) and ``nbr``
+    (int32 indices into ``x``), row ``i`` being ``nbr[start[i]:start[i+1]]``."""
+    cid, order, cell_start = bin_particles(x, lo, cell, ncell)
+    r2 = r_search * r_search
+    count = np.empty(n_dest, dtype=np.int64)
+    for i in prange(n_dest):
+        count[i] = _count_row(i, x, cid, order, cell_start, ncell, r2)
+    start = np.zeros(n_dest + 1, dtype=np.int64)
+    for i in range(n_dest):
+        start[i + 1] = start[i] + count[i]
+    nbr = np.empty(start[n_dest], dtype=np.int32)
+    for i in prange(n_dest):
+        _fill_row(i, x, cid, order, cell_start, ncell, r2, nbr, start[i])
+    return start, nbr
+
+
+@njit_parallel
+def max_displacement_sq(x, x_ref, n):
+    """Largest squared displacement (m^2) of the first ``n`` particles since ``x_ref``."""
+    d = np.zeros(n)
+    for i in prange(n):
+        a = x[i, 0] - x_ref[i, 0]
+        b = x[i, 1] - x_ref[i, 1]
+        c = x[i, 2] - x_ref[i, 2]
+        d[i] = a * a + b * b + c * c
+    return d.max() if n > 0 else 0.0
+
+
+@njit_parallel
+def count_within(x, n_dest, start, nbr, radius):
+    """Number of listed neighbours of each of the first ``n_dest`` particles closer than
+    ``radius`` (m) (the neighbours inside the kernel support when ``radius = 2 h``)."""
+    out = np.zeros(n_dest, dtype=np.int64)
+    r2 = radius * radius
+    for i in prange(n_dest):
+        k = 0
+        for p in range(start[i], start[i + 1]):
+            j = nbr[p]
+            d0 = x[i, 0] - x[j, 0]
+            d1 = x[i, 1] - x[j, 1]
+            d2 = x[i, 2] - x[j, 2]
+            if d0 * d0 + d1 * d1 + d2 * d2 < r2:
+                k += 1
+        out[i] = k
+    return out

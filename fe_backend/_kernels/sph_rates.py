@@ -1,0 +1,197 @@
+"""The SPH soil's pair loops: acceleration, then density rate and velocity gradient.
+
+Stress ``sigma`` is stored per particle in Voigt order (xx, yy, zz, xy, xz, yz), tension
+positive (Pa). For destination ``i`` (a soil particle) and every source ``j`` (soil or wall
+ghost) within the support, with grad_i W_ij = F(r_ij) x_ij, x_ij = x_i - x_j, v_ij = v_i - v_j:
+
+    d rho_i / dt      = sum_j m_j v_ij . grad_i W_ij
+    L_i^{ab}          = sum_j (m_j / rho_j) (v_j^a - v_i^a) d_b W_ij          (dv^a / dx^b)
+    d v_i^a / dt      = sum_j m_j (sigma_i^{ab} / rho_i^2 + sigma_j^{ab} / rho_j^2
+                                   - Pi_ij delta^{ab} + (R_i^{ab} + R_j^{ab}) f_ij^n) d_b W_ij
+
+Pi_ij is Monaghan's artificial viscosity, Pi_ij = (-alpha c mu_ij + beta mu_ij^2) / rho_bar_ij
+with mu_ij = h v_ij . x_ij / (r_ij^2 + 0.01 h^2) where v_ij . x_ij < 0 (else 0); R is the
+artificial stress of Monaghan (2000) / Gray et al. (2001) with f_ij = W(r_ij) / W(dp).
+The bracket is symmetric in i, j and grad_i W_ij = -grad_j W_ji, so soil-soil forces cancel
+in pairs and linear momentum changes only by gravity and wall forces. Wall ghosts' forces
+are also summed separately in ``a_wall``.
+
+The two loops are separate so that the stress is advanced with the velocity gradient of the
+*new* velocity (symplectic Euler: v^{n+1} from sigma^n, then sigma^{n+1} from grad v^{n+1}); a
+single loop would be forward Euler for the (v, sigma) wave system, which is unconditionally
+unstable without heavy artificial viscosity.
+
+References
+----------
+Bui, H.H., Fukagawa, R., Sako, K., Ohno, S. (2008). Lagrangian meshfree particles method (SPH)
+for large deformation and failure flows of geomaterial using elastic-plastic soil constitutive
+model. Int. J. Numer. Anal. Meth. Geomech. 32, 1537-1570 (Eqs. 4, 5, 23, 30, 33).
+Monaghan, J.J. (1992). Smoothed particle hydrodynamics. Annu. Rev. Astron. Astrophys. 30.
+Monaghan, J.J. (2000). SPH without a tensile instability. J. Comput. Phys. 159, 290-311.
+Gray, J.P., Monaghan, J.J., Swift, R.P. (2001). SPH elastic dynamics. Comput. Methods Appl.
+Mech. Eng. 190, 6641-6662.
+"""
+
+from __future__ import annotations
+
+import math
+
+from rigidring._jit import njit_parallel, prange
+
+from .sph_kernel import wendland_f, wendland_w
+
+__all__ = ["pair_forces", "pair_velocity_gradient"]
+
+
+@njit_parallel
+def pair_forces(n_real, x, v, m, rho, sigma, rstress, start, nbr, h, c0, alpha, beta,
+                w_dp, n_exp, use_art_stress, dvdt, a_wall):
+    """Fill ``dvdt`` (m/s^2, without gravity) and ``a_wall`` (m/s^2 from wall ghosts) of the
+    first ``n_real`` particles. ``x``, ``v`` (n, 3); ``m`` (kg), ``rho`` (kg/m^3) (n,);
+    ``sigma``, ``rstress`` (n, 6) Pa and Pa m^6/kg^2; ``start``/``nbr`` the neighbour rows;
+    ``h`` (m); ``c0`` sound speed (m/s); ``alpha``, ``beta`` viscosity coefficients (1);
+    ``w_dp`` = W(dp, h) (1/m^3); ``n_exp`` artificial-stress exponent (1);
+    ``use_art_stress`` 0 or 1."""
+    h2 = h * h
+    support2 = 4.0 * h2
+    for i in prange(n_real):
+        xi0 = x[i, 0]
+        xi1 = x[i, 1]
+        xi2 = x[i, 2]
+        vi0 = v[i, 0]
+        vi1 = v[i, 1]
+        vi2 = v[i, 2]
+        rhoi = rho[i]
+        ri2 = 1.0 / (rhoi * rhoi)
+        si0 = sigma[i, 0] * ri2
+        si1 = sigma[i, 1] * ri2
+        si2 = sigma[i, 2] * ri2
+        si3 = sigma[i, 3] * ri2
+        si4 = sigma[i, 4] * ri2
+        si5 = sigma[i, 5] * ri2
+        ra0 = rstress[i, 0]
+        ra1 = rstress[i, 1]
+        ra2 = rstress[i, 2]
+        ra3 = rstress[i, 3]
+        ra4 = rstress[i, 4]
+        ra5 = rstress[i, 5]
+        a0 = 0.0
+        a1 = 0.0
+        a2 = 0.0
+        w0 = 0.0
+        w1 = 0.0
+        w2 = 0.0
+        for p in range(start[i], start[i + 1]):
+            j = nbr[p]
+            dx0 = xi0 - x[j, 0]
+            dx1 = xi1 - x[j, 1]
+            dx2 = xi2 - x[j, 2]
+            r2 = dx0 * dx0 + dx1 * dx1 + dx2 * dx2
+            if r2 >= support2:
+                continue
+            r = math.sqrt(r2)
+            fr = wendland_f(r, h)
+            gw0 = fr * dx0
+            gw1 = fr * dx1
+            gw2 = fr * dx2
+            mj = m[j]
+            rhoj = rho[j]
+            rj2 = 1.0 / (rhoj * rhoj)
+            t0 = si0 + sigma[j, 0] * rj2
+            t1 = si1 + sigma[j, 1] * rj2
+            t2 = si2 + sigma[j, 2] * rj2
+            t3 = si3 + sigma[j, 3] * rj2
+            t4 = si4 + sigma[j, 4] * rj2
+            t5 = si5 + sigma[j, 5] * rj2
+            vx = ((vi0 - v[j, 0]) * dx0 + (vi1 - v[j, 1]) * dx1 + (vi2 - v[j, 2]) * dx2)
+            if vx < 0.0:
+                mu = h * vx / (r2 + 0.01 * h2)
+                pi_ij = (-alpha * c0 * mu + beta * mu * mu) / (0.5 * (rhoi + rhoj))
+                t0 -= pi_ij
+                t1 -= pi_ij
+                t2 -= pi_ij
+            if use_art_stress != 0:
+                fn = (wendland_w(r, h) / w_dp) ** n_exp
+                t0 += (ra0 + rstress[j, 0]) * fn
+                t1 += (ra1 + rstress[j, 1]) * fn
+                t2 += (ra2 + rstress[j, 2]) * fn
+                t3 += (ra3 + rstress[j, 3]) * fn
+                t4 += (ra4 + rstress[j, 4]) * fn
+                t5 += (ra5 + rstress[j, 5]) * fn
+            f0 = mj * (t0 * gw0 + t3 * gw1 + t4 * gw2)
+            f1 = mj * (t3 * gw0 + t1 * gw1 + t5 * gw2)
+            f2 = mj * (t4 * gw0 + t5 * gw1 + t2 * gw2)
+            a0 += f0
+            a1 += f1
+            a2 += f2
+            if j >= n_real:
+                w0 += f0
+                w1 += f1
+                w2 += f2
+        dvdt[i, 0] = a0
+        dvdt[i, 1] = a1
+        dvdt[i, 2] = a2
+        a_wall[i, 0] = w0
+        a_wall[i, 1] = w1
+        a_wall[i, 2] = w2
+
+
+@njit_parallel
+def pair_velocity_gradient(n_real, x, v, m, rho, start, nbr, h, drho, grad_v):
+    """Fill ``drho`` (kg/m^3/s) and ``grad_v`` (1/s, 9 components row-major dv^a/dx^b) of
+    the first ``n_real`` particles (arguments as in :func:`pair_forces`)."""
+    support2 = 4.0 * h * h
+    for i in prange(n_real):
+        xi0 = x[i, 0]
+        xi1 = x[i, 1]
+        xi2 = x[i, 2]
+        vi0 = v[i, 0]
+        vi1 = v[i, 1]
+        vi2 = v[i, 2]
+        d_rho = 0.0
+        g00 = 0.0
+        g01 = 0.0
+        g02 = 0.0
+        g10 = 0.0
+        g11 = 0.0
+        g12 = 0.0
+        g20 = 0.0
+        g21 = 0.0
+        g22 = 0.0
+        for p in range(start[i], start[i + 1]):
+            j = nbr[p]
+            dx0 = xi0 - x[j, 0]
+            dx1 = xi1 - x[j, 1]
+            dx2 = xi2 - x[j, 2]
+            r2 = dx0 * dx0 + dx1 * dx1 + dx2 * dx2
+            if r2 >= support2:
+                continue
+            fr = wendland_f(math.sqrt(r2), h)
+            gw0 = fr * dx0
+            gw1 = fr * dx1
+            gw2 = fr * dx2
+            dv0 = vi0 - v[j, 0]
+            dv1 = vi1 - v[j, 1]
+            dv2 = vi2 - v[j, 2]
+            mj = m[j]
+            d_rho += mj * (dv0 * gw0 + dv1 * gw1 + dv2 * gw2)
+            vj = mj / rho[j]
+            g00 -= vj * dv0 * gw0
+            g01 -= vj * dv0 * gw1
+            g02 -= vj * dv0 * gw2
+            g10 -= vj * dv1 * gw0
+            g11 -= vj * dv1 * gw1
+            g12 -= vj * dv1 * gw2
+            g20 -= vj * dv2 * gw0
+            g21 -= vj * dv2 * gw1
+            g22 -= vj * dv2 * gw2
+        drho[i] = d_rho
+        grad_v[i, 0] = g00
+        grad_v[i, 1] = g01
+        grad_v[i, 2] = g02
+        grad_v[i, 3] = g10
+        grad_v[i, 4] = g11
+        grad_v[i, 5] = g12
+        grad_v[i, 6] = g20
+        grad_v[i, 7] = g21
+        grad_v[i, 8] = g22

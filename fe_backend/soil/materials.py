@@ -1,0 +1,296 @@
+"""Soil material cards: the direct card of the SPH solver and the reference study's card form.
+
+A :class:`SoilCard` is what the solver uses: density, bulk and shear moduli, Mohr-Coulomb
+cohesion and friction angle, dilatancy angle (SI: kg/m^3, Pa, Pa, Pa, rad, rad). The
+Drucker-Prager constants follow from (c, phi, psi) by the plane-strain match of Bui et al.
+(2008, Eq. 22).
+
+A :class:`StudyCard` is the reference study's PAM-Crash card (Sharifi 2020, Table 4-1):
+tangent modulus E_t, bulk modulus C_1, shear modulus G, yield stress sigma_y, density. Its
+conversion to a direct card (:meth:`StudyCard.to_soil_card`) is:
+
+* K = C_1 and G = G (the elastic constants are the same quantities);
+  E = 9 K G / (3 K + G), nu = (3 K - 2 G) / (2 (3 K + G));
+* the study's yield stress is a pressure-independent (von Mises) strength, so it is matched to
+  the Drucker-Prager cone at zero mean stress: sqrt(J2) = sigma_y / sqrt(3) = k_c, i.e.
+  c = k_c sqrt(9 + 12 tan^2 phi) / 3 (for phi = 0, c = sigma_y / sqrt(3), the von Mises shear
+  strength). The friction angle is not part of the study's card and must be given;
+* the tangent (hardening) modulus E_t has no counterpart in an elastic-perfectly plastic model
+  and is dropped (kept in :attr:`StudyCard.tangent_modulus` for the record).
+
+A card whose Poisson's ratio is negative is refused (:class:`~rigidring.params.ParameterError`).
+The study's own clayey-loam and LETE-sand cards have G = 7 MPa > 1.5 C_1 for clayey loam
+(nu = -0.11), so ``to_soil_card`` refuses it unless ``negative_poisson`` names a mapping:
+``"keep_bulk"`` keeps K and lowers G to 3 K (1 - 2 nu_t) / (2 (1 + nu_t)), ``"keep_shear"``
+keeps G and raises K to 2 G (1 + nu_t) / (3 (1 - 2 nu_t)), with ``nu_t`` the target
+Poisson's ratio (default 0.3).
+
+References
+----------
+Bui, H.H., Fukagawa, R., Sako, K., Ohno, S. (2008). Int. J. Numer. Anal. Meth. Geomech. 32,
+1537-1570.
+Sharifi, M. (2020). Modelling and validation of agricultural tire-terrain interaction. MASc
+thesis, Ontario Tech University, Sec. 4.3, Table 4-1.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass, asdict
+from pathlib import Path
+
+from rigidring.errors import DataFileError
+from rigidring.params import ParameterError
+
+__all__ = ["SoilCard", "StudyCard", "load_study_cards", "drucker_prager_constants"]
+
+
+def _check_finite(name: str, value: float, unit: str) -> float:
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise ParameterError(f"{name} must be a number in {unit}, got {value!r}")
+    if not math.isfinite(value):
+        raise ParameterError(f"{name} must be finite ({unit}), got {value!r}")
+    return value
+
+
+def drucker_prager_constants(cohesion: float, friction_angle: float,
+                             dilatancy_angle: float) -> tuple[float, float, float]:
+    """(alpha_phi, alpha_psi, k_c) of the Drucker-Prager cone matched to Mohr-Coulomb in plane
+    strain (Bui et al. 2008, Eq. 22); ``cohesion`` Pa, angles rad; returns (1, 1, Pa)."""
+    tp = math.tan(friction_angle)
+    ts = math.tan(dilatancy_angle)
+    root = math.sqrt(9.0 + 12.0 * tp * tp)
+    return tp / root, ts / math.sqrt(9.0 + 12.0 * ts * ts), 3.0 * cohesion / root
+
+
+@dataclass(frozen=True)
+class SoilCard:
+    """Direct soil card of the SPH solver (SI).
+
+    Parameters
+    ----------
+    density : float (kg/m^3)
+    bulk_modulus : float (Pa)
+    shear_modulus : float (Pa)
+    cohesion : float (Pa), Mohr-Coulomb c >= 0
+    friction_angle : float (rad), 0 <= phi < pi/2
+    dilatancy_angle : float (rad), 0 <= psi <= phi (default 0: no plastic volume change)
+    name : str, label only
+
+    Raises
+    ------
+    ParameterError
+        A value not finite, a non-positive density or modulus, a negative Poisson's ratio,
+        a negative cohesion, or angles out of range (the message names the field).
+    """
+
+    density: float
+    bulk_modulus: float
+    shear_modulus: float
+    cohesion: float
+    friction_angle: float
+    dilatancy_angle: float = 0.0
+    name: str = "soil"
+
+    def __post_init__(self):
+        units = {"density": "kg/m^3", "bulk_modulus": "Pa", "shear_modulus": "Pa",
+                 "cohesion": "Pa", "friction_angle": "rad", "dilatancy_angle": "rad"}
+        for field, unit in units.items():
+            object.__setattr__(self, field, _check_finite(field, getattr(self, field), unit))
+        for field in ("density", "bulk_modulus", "shear_modulus"):
+            if getattr(self, field) <= 0.0:
+                raise ParameterError(f"{field} must be > 0 ({units[field]}), got "
+                                     f"{getattr(self, field)!r}")
+        if self.cohesion < 0.0:
+            raise ParameterError(f"cohesion must be >= 0 Pa, got {self.cohesion!r}")
+        if not 0.0 <= self.friction_angle < 0.5 * math.pi:
+            raise ParameterError("friction_angle must be in [0, pi/2) rad, got "
+                                 f"{self.friction_angle!r} rad")
+        if not 0.0 <= self.dilatancy_angle <= self.friction_angle:
+            raise ParameterError("dilatancy_angle must be in [0, friction_angle] rad, got "
+                                 f"{self.dilatancy_angle!r} rad (friction_angle "
+                                 f"{self.friction_angle!r} rad)")
+        nu = self.poisson_ratio
+        if nu < 0.0:
+            raise ParameterError(
+                f"card {self.name!r}: Poisson's ratio nu = (3K - 2G)/(2(3K + G)) = {nu:.4f} < 0 "
+                f"(bulk_modulus {self.bulk_modulus:g} Pa, shear_modulus {self.shear_modulus:g} "
+                "Pa); a soil needs shear_modulus <= 1.5 bulk_modulus")
+
+    @classmethod
+    def from_young(cls, density: float, young_modulus: float, poisson_ratio: float,
+                   cohesion: float, friction_angle: float, dilatancy_angle: float = 0.0,
+                   name: str = "soil") -> "SoilCard":
+        """Card from E (Pa) and nu (1): K = E / (3 (1 - 2 nu)), G = E / (2 (1 + nu))."""
+        young_modulus = _check_finite("young_modulus", young_modulus, "Pa")
+        nu = _check_finite("poisson_ratio", poisson_ratio, "1")
+        if young_modulus <= 0.0:
+            raise ParameterError(f"young_modulus must be > 0 Pa, got {young_modulus!r}")
+        if not 0.0 <= nu < 0.5:
+            raise ParameterError(f"poisson_ratio must be in [0, 0.5), got {nu!r}")
+        return cls(density, young_modulus / (3.0 * (1.0 - 2.0 * nu)),
+                   young_modulus / (2.0 * (1.0 + nu)), cohesion, friction_angle,
+                   dilatancy_angle, name)
+
+    @property
+    def young_modulus(self) -> float:
+        """E = 9 K G / (3 K + G) (Pa)."""
+        k, g = self.bulk_modulus, self.shear_modulus
+        return 9.0 * k * g / (3.0 * k + g)
+
+    @property
+    def poisson_ratio(self) -> float:
+        """nu = (3 K - 2 G) / (2 (3 K + G)) (1)."""
+        k, g = self.bulk_modulus, self.shear_modulus
+        return (3.0 * k - 2.0 * g) / (2.0 * (3.0 * k + g))
+
+    @property
+    def p_wave_speed(self) -> float:
+        """c = sqrt((K + 4 G / 3) / rho) (m/s), the solver's sound speed."""
+        return math.sqrt((self.bulk_modulus + 4.0 * self.shear_modulus / 3.0) / self.density)
+
+    @property
+    def k0_jaky(self) -> float:
+        """Jaky's at-rest earth-pressure coefficient K0 = 1 - sin(phi) (1)."""
+        return 1.0 - math.sin(self.friction_angle)
+
+    def drucker_prager(self) -> tuple[float, float, float]:
+        """(alpha_phi, alpha_psi, k_c) in (1, 1, Pa); see :func:`drucker_prager_constants`."""
+        return drucker_prager_constants(self.cohesion, self.friction_angle,
+                                        self.dilatancy_angle)
+
+    def as_dict(self) -> dict:
+        """Fields in SI with unit-suffixed names, for records and ``--json``."""
+        d = asdict(self)
+        return {"name": d["name"], "density_kg_per_m3": self.density,
+                "bulk_modulus_Pa": self.bulk_modulus, "shear_modulus_Pa": self.shear_modulus,
+                "young_modulus_Pa": self.young_modulus, "poisson_ratio_1": self.poisson_ratio,
+                "cohesion_Pa": self.cohesion, "friction_angle_rad": self.friction_angle,
+                "dilatancy_angle_rad": self.dilatancy_angle}
+
+
+@dataclass(frozen=True)
+class StudyCard:
+    """The reference study's card (SI): tangent modulus, bulk modulus C_1, shear modulus,
+    yield stress (all Pa) and density (kg/m^3). See the module docstring for the conversion."""
+
+    tangent_modulus: float
+    bulk_modulus: float
+    shear_modulus: float
+    yield_stress: float
+    density: float
+    name: str = "soil"
+
+    def __post_init__(self):
+        for field, unit in (("tangent_modulus", "Pa"), ("bulk_modulus", "Pa"),
+                            ("shear_modulus", "Pa"), ("yield_stress", "Pa"),
+                            ("density", "kg/m^3")):
+            value = _check_finite(field, getattr(self, field), unit)
+            if value < 0.0 or (value == 0.0 and field != "tangent_modulus"):
+                raise ParameterError(f"card {self.name!r}: {field} must be > 0 {unit}, got "
+                                     f"{value!r}")
+            object.__setattr__(self, field, value)
+
+    @property
+    def poisson_ratio(self) -> float:
+        """nu = (3 C_1 - 2 G) / (2 (3 C_1 + G)) (1); negative for the study's clayey loam."""
+        k, g = self.bulk_modulus, self.shear_modulus
+        return (3.0 * k - 2.0 * g) / (2.0 * (3.0 * k + g))
+
+    def to_soil_card(self, friction_angle: float, dilatancy_angle: float = 0.0, *,
+                     negative_poisson: str = "refuse",
+                     target_poisson: float = 0.3) -> SoilCard:
+        """Direct card with the given friction and dilatancy angles (rad).
+
+        Parameters
+        ----------
+        friction_angle, dilatancy_angle : float (rad)
+        negative_poisson : {"refuse", "keep_bulk", "keep_shear"}
+            What to do with a card whose nu < 0: refuse (default) or map it to an admissible
+            card with Poisson's ratio ``target_poisson`` keeping K or keeping G.
+        target_poisson : float (1), in [0, 0.5)
+
+        Raises
+        ------
+        ParameterError
+            nu < 0 with ``negative_poisson="refuse"``, an unknown mapping, or a bad value.
+        """
+        k, g = self.bulk_modulus, self.shear_modulus
+        if self.poisson_ratio < 0.0:
+            nu_t = _check_finite("target_poisson", target_poisson, "1")
+            if not 0.0 <= nu_t < 0.5:
+                raise ParameterError(f"target_poisson must be in [0, 0.5), got {nu_t!r}")
+            if negative_poisson == "keep_bulk":
+                g = 3.0 * k * (1.0 - 2.0 * nu_t) / (2.0 * (1.0 + nu_t))
+            elif negative_poisson == "keep_shear":
+                k = 2.0 * g * (1.0 + nu_t) / (3.0 * (1.0 - 2.0 * nu_t))
+            elif negative_poisson == "refuse":
+                raise ParameterError(
+                    f"study card {self.name!r}: shear_modulus {g:g} Pa > 1.5 x bulk_modulus "
+                    f"{k:g} Pa gives Poisson's ratio {self.poisson_ratio:.4f} < 0, which is "
+                    "inadmissible for a soil; pass negative_poisson='keep_bulk' or "
+                    "'keep_shear' to map it to an admissible card")
+            else:
+                raise ParameterError("negative_poisson must be 'refuse', 'keep_bulk' or "
+                                     f"'keep_shear', got {negative_poisson!r}")
+        friction_angle = _check_finite("friction_angle", friction_angle, "rad")
+        k_c = self.yield_stress / math.sqrt(3.0)
+        cohesion = k_c * math.sqrt(9.0 + 12.0 * math.tan(friction_angle) ** 2) / 3.0
+        return SoilCard(self.density, k, g, cohesion, friction_angle, dilatancy_angle,
+                        self.name)
+
+
+_CARD_COLUMNS = {"tangent_modulus_Et_MPa": 1e6, "bulk_modulus_C1_MPa": 1e6,
+                 "shear_modulus_G_MPa": 1e6, "yield_stress_MPa": 1e6, "density_kg_m3": 1.0}
+
+
+def load_study_cards(path: str | Path | None = None) -> dict[str, StudyCard]:
+    """Read the study's cards (default: the shipped ``soil_sph_material_cards.csv``).
+
+    Columns: ``soil, tangent_modulus_Et_MPa, bulk_modulus_C1_MPa, shear_modulus_G_MPa,
+    yield_stress_MPa, density_kg_m3``; values converted to SI.
+
+    Raises
+    ------
+    DataFileError
+        Missing column, non-numeric value, or a value refused by :class:`StudyCard`, naming
+        the file, row and column.
+    """
+    if path is None:
+        from rigidring.reference import data_path
+        path = data_path("soil_sph_material_cards.csv")
+    path = Path(path)
+    cards: dict[str, StudyCard] = {}
+    with open(path, newline="") as fh:
+        reader = csv.DictReader(fh)
+        header = reader.fieldnames or []
+        for col in ("soil", *_CARD_COLUMNS):
+            if col not in header:
+                raise DataFileError(path, f"missing column {col!r} (expected: soil, "
+                                    + ", ".join(_CARD_COLUMNS) + ")", row=1, column=col)
+        for row_no, row in enumerate(reader, start=2):
+            values = {}
+            for col, scale in _CARD_COLUMNS.items():
+                text = (row.get(col) or "").strip()
+                try:
+                    value = float(text)
+                except ValueError:
+                    raise DataFileError(path, f"expected a number, got {text!r}", row=row_no,
+                                        column=col)
+                if not math.isfinite(value):
+                    raise DataFileError(path, f"value must be finite, got {text!r}",
+                                        row=row_no, column=col)
+                values[col] = value * scale
+            name = row["soil"].strip()
+            try:
+                cards[name] = StudyCard(values["tangent_modulus_Et_MPa"],
+                                        values["bulk_modulus_C1_MPa"],
+                                        values["shear_modulus_G_MPa"],
+                                        values["yield_stress_MPa"], values["density_kg_m3"],
+                                        name)
+            except ParameterError as exc:
+                raise DataFileError(path, str(exc), row=row_no)
+    return cards

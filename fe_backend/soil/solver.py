@@ -1,0 +1,288 @@
+"""Weakly compressible SPH solver for an elastic-perfectly plastic Drucker-Prager soil.
+
+The formulation is that of Bui et al. (2008): continuity equation for density, momentum
+equation with the Cauchy stress, Monaghan artificial viscosity, Monaghan (2000) / Gray et al.
+(2001) artificial stress against the tensile instability, Jaumann stress rate with Hooke's
+law and a Drucker-Prager yield surface matched to Mohr-Coulomb (c, phi) with non-associated
+flow (dilatancy psi) by return mapping. Kernel: Wendland C2 with h = ``h_ratio`` x spacing.
+Walls: mirror ghosts of a rigid box. Time step: dt = ``cfl`` h / c, c = sqrt((K + 4G/3) / rho).
+
+Layers: the equations are Numba kernels in ``fe_backend/_kernels/sph_*.py``; this class owns
+the arrays, keeps them sorted by cell, caches the neighbour list with a skin and calls the
+kernels.
+
+References
+----------
+Bui, H.H., Fukagawa, R., Sako, K., Ohno, S. (2008). Lagrangian meshfree particles method (SPH)
+for large deformation and failure flows of geomaterial using elastic-plastic soil constitutive
+model. Int. J. Numer. Anal. Meth. Geomech. 32, 1537-1570.
+Monaghan, J.J. (2000). SPH without a tensile instability. J. Comput. Phys. 159, 290-311.
+Gray, J.P., Monaghan, J.J., Swift, R.P. (2001). SPH elastic dynamics. Comput. Methods Appl.
+Mech. Eng. 190, 6641-6662.
+Jaky, J. (1944). The coefficient of earth pressure at rest. J. Soc. Hung. Archit. Eng. 78.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, asdict
+
+import numpy as np
+
+from rigidring.params import ParameterError
+
+from fe_backend._kernels import sph_boundary as kb
+from fe_backend._kernels import sph_constitutive as kc
+from fe_backend._kernels import sph_integrate as ki
+from fe_backend._kernels import sph_kernel as kw
+from fe_backend._kernels import sph_rates as kr
+
+from .box import Box
+from .materials import SoilCard
+from .neighbours import CellGrid, NeighbourList
+from .particles import SoilParticles
+
+__all__ = ["SPHSettings", "SPHSolver"]
+
+
+@dataclass(frozen=True)
+class SPHSettings:
+    """Numerical settings of the SPH soil (defaults after Bui et al. 2008).
+
+    Parameters
+    ----------
+    spacing : float (m), initial particle spacing dp
+    h_ratio : float (1), smoothing length over spacing, default 1.2 (the study's 1.2)
+    skin_ratio : float (1), neighbour-list skin over spacing, default 0.3
+    cfl : float (1), dt = cfl h / c, default 0.2
+    alpha_viscosity, beta_viscosity : float (1), Monaghan viscosity, default 0.1 and 0
+    artificial_stress : float (1), epsilon of the artificial stress, default 0.5 (0: off)
+    artificial_stress_exponent : float (1), n of f^n, default 2.55
+    gravity : 3 floats (m/s^2), default (0, 0, -9.81)
+    damping : float (1/s), mass-proportional damping for settling, default 0
+    plastic : bool, Drucker-Prager return mapping on (default) or a purely elastic soil
+    dt : float (s) or None, a fixed time step instead of the CFL one
+    """
+
+    spacing: float
+    h_ratio: float = 1.2
+    skin_ratio: float = 0.3
+    cfl: float = 0.2
+    alpha_viscosity: float = 0.1
+    beta_viscosity: float = 0.0
+    artificial_stress: float = 0.5
+    artificial_stress_exponent: float = 2.55
+    gravity: tuple = (0.0, 0.0, -9.81)
+    damping: float = 0.0
+    plastic: bool = True
+    dt: float | None = None
+
+    def __post_init__(self):
+        positive = {"spacing": "m", "h_ratio": "1", "cfl": "1"}
+        for name, unit in positive.items():
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+                raise ParameterError(f"SPHSettings.{name} must be > 0 ({unit}), got {value!r}")
+        for name in ("skin_ratio", "alpha_viscosity", "beta_viscosity", "artificial_stress",
+                     "artificial_stress_exponent", "damping"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 0):
+                raise ParameterError(f"SPHSettings.{name} must be >= 0, got {value!r}")
+        if self.dt is not None and not (math.isfinite(self.dt) and self.dt > 0):
+            raise ParameterError(f"SPHSettings.dt must be > 0 s or None, got {self.dt!r}")
+        if len(self.gravity) != 3:
+            raise ParameterError("SPHSettings.gravity needs 3 components (m/s^2)")
+        object.__setattr__(self, "gravity", tuple(float(g) for g in self.gravity))
+
+    @property
+    def h(self) -> float:
+        """Smoothing length (m)."""
+        return self.h_ratio * self.spacing
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+class SPHSolver:
+    """Time integration of a soil particle set in a rigid box.
+
+    Parameters
+    ----------
+    card : SoilCard
+    particles : SoilParticles (copied; the solver reorders rows by cell)
+    box : Box
+    settings : SPHSettings
+
+    Attributes
+    ----------
+    t : float (s), time
+    dt : float (s), time step
+    wall_impulse : (3,) float (N s), impulse the walls gave the soil since the start
+    steps : int
+    """
+
+    def __init__(self, card: SoilCard, particles: SoilParticles, box: Box,
+                 settings: SPHSettings):
+        if not isinstance(card, SoilCard):
+            raise ParameterError("SPHSolver card must be a SoilCard")
+        self.card = card
+        self.box = box
+        self.settings = settings
+        s = settings
+        self.h = s.h
+        self.c0 = card.p_wave_speed
+        self.dt = s.dt if s.dt is not None else s.cfl * self.h / self.c0
+        self.gravity = np.array(s.gravity, dtype=float)
+        self.alpha_phi, self.alpha_psi, self.k_c = card.drucker_prager()
+        self.w_dp = kw.wendland_w(s.spacing, self.h)
+        skin = s.skin_ratio * s.spacing
+        self.r_search = 2.0 * self.h + skin
+        self.grid = CellGrid(box.lo, box.hi, self.r_search)
+        self.neighbours = NeighbourList(self.grid, skin)
+        self._lo = np.array(box.lo)
+        self._hi = np.array(box.hi)
+        self._wall_lo, self._wall_hi = box.wall_flags()
+        self._noslip_lo, self._noslip_hi = box.noslip_flags()
+        p = particles.copy()
+        self.n = p.n
+        self.ids = p.ids
+        self._alloc(p.x, p.v, p.m, p.rho, p.sigma, 0)
+        self.t = 0.0
+        self.steps = 0
+        self.wall_impulse = np.zeros(3)
+        self.yielded = np.zeros(self.n, dtype=np.int8)
+        self.drho = np.zeros(self.n)
+        self.dvdt = np.zeros((self.n, 3))
+        self.grad_v = np.zeros((self.n, 9))
+        self.a_wall = np.zeros((self.n, 3))
+        self._rebuild()
+
+    # ---- state -------------------------------------------------------------------------
+    def _alloc(self, x, v, m, rho, sigma, n_ghost):
+        n_all = self.n + n_ghost
+        self.x = np.zeros((n_all, 3))
+        self.v = np.zeros((n_all, 3))
+        self.m = np.zeros(n_all)
+        self.rho = np.ones(n_all)
+        self.sigma = np.zeros((n_all, 6))
+        self.rstress = np.zeros((n_all, 6))
+        self.x[: self.n] = x[: self.n]
+        self.v[: self.n] = v[: self.n]
+        self.m[: self.n] = m[: self.n]
+        self.rho[: self.n] = rho[: self.n]
+        self.sigma[: self.n] = sigma[: self.n]
+
+    def _rebuild(self):
+        n = self.n
+        order = self.grid.sort_order(self.x[:n])
+        x, v, m = self.x[:n][order], self.v[:n][order], self.m[:n][order]
+        rho, sigma = self.rho[:n][order], self.sigma[:n][order]
+        self.ids = self.ids[order]
+        self.yielded = self.yielded[order]
+        self.ghost_parent, self.ghost_code = kb.make_ghosts(
+            x, n, self._lo, self._hi, self._wall_lo, self._wall_hi, self.r_search)
+        self._alloc(x, v, m, rho, sigma, self.ghost_parent.shape[0])
+        self._update_ghosts()
+        self.neighbours.build(self.x, n)
+
+    def _update_ghosts(self):
+        kb.update_ghosts(self.n, self.ghost_parent, self.ghost_code, self.x, self.v, self.m,
+                         self.rho, self.sigma, self._lo, self._hi, self._noslip_lo,
+                         self._noslip_hi, self.gravity)
+
+    def particles(self) -> SoilParticles:
+        """A copy of the soil particles' state (rows in the solver's current order)."""
+        n = self.n
+        return SoilParticles(self.x[:n].copy(), self.v[:n].copy(), self.m[:n].copy(),
+                             self.rho[:n].copy(), self.sigma[:n].copy(), self.ids.copy())
+
+    @property
+    def n_ghost(self) -> int:
+        return self.x.shape[0] - self.n
+
+    # ---- physics -----------------------------------------------------------------------
+    def compute_forces(self) -> None:
+        """Ghosts, artificial stress and accelerations ``dvdt``, ``a_wall`` at the current
+        state."""
+        s = self.settings
+        self._update_ghosts()
+        use_as = 1 if s.artificial_stress > 0 else 0
+        if use_as:
+            kc.artificial_stress(self.x.shape[0], self.sigma, self.rho, s.artificial_stress,
+                                 self.rstress)
+        kr.pair_forces(self.n, self.x, self.v, self.m, self.rho, self.sigma, self.rstress,
+                       self.neighbours.start, self.neighbours.nbr, self.h, self.c0,
+                       s.alpha_viscosity, s.beta_viscosity, self.w_dp,
+                       s.artificial_stress_exponent, use_as, self.dvdt, self.a_wall)
+
+    def compute_velocity_gradient(self) -> None:
+        """Ghosts and ``drho``, ``grad_v`` at the current positions and velocities."""
+        self._update_ghosts()
+        kr.pair_velocity_gradient(self.n, self.x, self.v, self.m, self.rho,
+                                  self.neighbours.start, self.neighbours.nbr, self.h,
+                                  self.drho, self.grad_v)
+
+    def step(self, damping: float | None = None) -> None:
+        """Advance one time step ``dt`` (symplectic Euler, see
+        :mod:`fe_backend._kernels.sph_integrate`); ``damping`` (1/s) overrides the settings'."""
+        if self.neighbours.needs_rebuild(self.x, self.n):
+            self._rebuild()
+        n = self.n
+        c_d = self.settings.damping if damping is None else float(damping)
+        self.compute_forces()
+        # wall impulse in serial order (deterministic across thread counts)
+        self.wall_impulse += self.dt * (self.m[:n, None] * self.a_wall).sum(axis=0)
+        ki.kick(n, self.v, self.dvdt, self.gravity, c_d, self.dt)
+        self.compute_velocity_gradient()
+        kc.update_stress(n, self.sigma, self.grad_v, self.dt, self.card.bulk_modulus,
+                         self.card.shear_modulus, self.alpha_phi, self.alpha_psi, self.k_c,
+                         1 if self.settings.plastic else 0, self.yielded)
+        ki.drift(n, self.x, self.v, self.rho, self.drho, self.dt)
+        self.t += self.dt
+        self.steps += 1
+
+    def run(self, n_steps: int, damping: float | None = None) -> None:
+        for _ in range(int(n_steps)):
+            self.step(damping)
+
+    def settle(self, duration: float, damping: float | None = None) -> None:
+        """Run ``duration`` (s) with mass-proportional damping (1/s; default: critical for the
+        bed's first vertical mode, 2 pi c / (4 H)), then zero the velocities."""
+        if damping is None:
+            height = float(np.ptp(self.x[: self.n, 2])) + self.settings.spacing
+            damping = 2.0 * math.pi * self.c0 / (4.0 * height)
+        self.run(int(math.ceil(duration / self.dt)), damping)
+        self.v[: self.n] = 0.0
+
+    def set_geostatic(self, k0: float | None = None, surface: float | None = None) -> None:
+        """Set the at-rest stress: sigma_zz = rho g (z - surface) (compression negative),
+        sigma_xx = sigma_yy = K0 sigma_zz, shear 0.
+
+        Parameters
+        ----------
+        k0 : float (1), default Jaky's 1 - sin(phi)
+        surface : float (m), height of the free surface, default the top particles' height
+            plus half a spacing
+        """
+        n = self.n
+        if k0 is None:
+            k0 = self.card.k0_jaky
+        if surface is None:
+            surface = float(self.x[:n, 2].max()) + 0.5 * self.settings.spacing
+        g = -self.gravity[2]
+        depth = np.maximum(surface - self.x[:n, 2], 0.0)
+        szz = -self.rho[:n] * g * depth
+        self.sigma[:n] = 0.0
+        self.sigma[:n, 2] = szz
+        self.sigma[:n, 0] = k0 * szz
+        self.sigma[:n, 1] = k0 * szz
+
+    # ---- diagnostics -------------------------------------------------------------------
+    def momentum(self) -> np.ndarray:
+        """Total linear momentum of the soil (kg m/s)."""
+        n = self.n
+        return (self.m[:n, None] * self.v[:n]).sum(axis=0)
+
+    def neighbour_counts(self) -> np.ndarray:
+        """Neighbours inside the kernel support (r < 2h) of every soil particle."""
+        return self.neighbours.counts_within(self.x, 2.0 * self.h)

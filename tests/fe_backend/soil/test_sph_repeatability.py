@@ -1,0 +1,62 @@
+"""Seeded soil runs are repeatable: bit-identical on one thread, and within 1 % between one
+and two threads (every parallel loop writes only its own particle's row and reductions are
+serial, so in practice the results are bit-identical too)."""
+
+import math
+
+import numpy as np
+import pytest
+
+import numba
+
+from rigidring._jit import set_threads
+
+from fe_backend.soil.box import Box
+from fe_backend.soil.materials import SoilCard
+from fe_backend.soil.particles import lattice_block
+from fe_backend.soil.solver import SPHSettings, SPHSolver
+
+
+MAX_THREADS = numba.config.NUMBA_NUM_THREADS
+
+
+def _run(seed, threads):
+    set_threads(threads)
+    try:
+        card = SoilCard.from_young(1500.0, 2e6, 0.3, 500.0, math.radians(30.0),
+                                   math.radians(2.0))
+        dp = 0.02
+        # a block released against one wall: it slumps and yields (a small collapse)
+        parts = lattice_block((0, 0, 0), (0.08, 0.08, 0.16), dp, card.density, jitter=0.05,
+                              seed=seed)
+        s = SPHSolver(card, parts, Box((0, 0, 0), (0.3, 0.08, 0.3), open_faces=("x+", "z+")),
+                      SPHSettings(spacing=dp))
+        s.run(300)
+        order = np.argsort(s.ids)
+        return s.x[: s.n][order], s.sigma[: s.n][order], int(s.yielded.sum())
+    finally:
+        set_threads(MAX_THREADS)
+
+
+def test_same_seed_one_thread_bit_identical():
+    """Two runs, same seed and settings, one thread: positions and stresses are equal bit
+    for bit; a different seed gives a different result (the test can fail)."""
+    x1, s1, y1 = _run(7, 1)
+    x2, s2, y2 = _run(7, 1)
+    assert y1 > 0  # plastic flow happened
+    assert np.array_equal(x1, x2) and np.array_equal(s1, s2)
+    x3, _, _ = _run(8, 1)
+    assert not np.array_equal(x1, x3)
+
+
+@pytest.mark.skipif(MAX_THREADS < 2, reason="needs NUMBA_NUM_THREADS >= 2")
+def test_one_and_two_threads_agree_within_one_percent():
+    """Displacements from the start agree within 1 % of their largest value, stresses within
+    1 % of the largest stress."""
+    x1, s1, _ = _run(7, 1)
+    x2, s2, _ = _run(7, 2)
+    x0 = lattice_block((0, 0, 0), (0.08, 0.08, 0.16), 0.02, 1500.0, jitter=0.05, seed=7).x
+    disp = np.abs(x1 - x0).max()
+    assert disp > 1e-3
+    assert np.abs(x1 - x2).max() <= 0.01 * disp
+    assert np.abs(s1 - s2).max() <= 0.01 * np.abs(s1).max()
