@@ -112,3 +112,45 @@ def free_decay_case(effect: str, seed: int):
     truth["noise_rms"] = noise
     y = y + rng.normal(0.0, noise, len(t))
     return t, y, truth
+
+
+LOAD_DEFLECTION_EFFECTS = ("none", "progressive_stiffening", "softening", "hysteresis")
+
+
+def load_deflection_case(effect: str, seed: int):
+    """A seeded tire load-deflection record (deflection_m, force_N) with one hidden effect.
+
+    Stiffness 150-600 kN/m, largest deflection 10-40 mm, 30-90 points per branch, noise
+    0.5-2 % of the largest force. Stiffening/softening: power law F = k d_m (d/d_m)^n with
+    n = 1.15-1.5 / 0.65-0.87. Hysteresis: an Iwan model (four spring-slider elements in
+    parallel with the linear spring), total slip force 3-8 % of the largest force.
+    """
+    rng = np.random.default_rng([9, LOAD_DEFLECTION_EFFECTS.index(effect), seed])
+    k = rng.uniform(150e3, 600e3)
+    d_m = rng.uniform(0.010, 0.040)
+    n_pts = int(rng.integers(30, 91))
+    unload = effect == "hysteresis" or rng.random() < 0.5
+    up = np.linspace(0.0, d_m, n_pts)
+    d = np.concatenate([up, up[-2::-1]]) if unload else up
+    truth = {"effect": effect, "k": k}
+    if effect == "none":
+        f = k * d
+    elif effect in ("progressive_stiffening", "softening"):
+        n = rng.uniform(1.15, 1.5) if effect == "progressive_stiffening" else rng.uniform(0.65,
+                                                                                          0.87)
+        truth["n"] = n
+        f = k * d_m * (d / d_m) ** n
+    else:
+        # Iwan model: 4 Jenkins elements (spring k_j in series with a slider of strength
+        # f_j) in parallel with the main spring; piecewise-linear Masing loops.
+        f_f = rng.uniform(0.03, 0.08) * k * d_m
+        f_j = f_f * rng.dirichlet(np.ones(4))
+        k_j = rng.uniform(5.0, 20.0) * k / 4 * np.ones(4)
+        z = np.zeros((len(d), 4))
+        for i in range(1, len(d)):
+            z[i] = np.clip(z[i - 1] + k_j * (d[i] - d[i - 1]), -f_j, f_j)
+        truth["friction_force"] = f_f
+        f = k * d + z.sum(axis=1)
+    noise = rng.uniform(0.005, 0.02) * np.max(np.abs(f))
+    truth["noise_rms"] = noise
+    return d, f + rng.normal(0.0, noise, len(d)), truth
