@@ -66,9 +66,11 @@ def central_difference_update(x, v, f_ext, f_int, f_con, inv_mass, mass, alpha, 
     free : (n_nodes, 3) bool
         Degrees of freedom integrated here (others are set by the caller).
     dt : float, s
-    out : (4,) float64, J (out)
+    out : (5,) float64, J (out)
         Over the free dofs: work of ``f_ext``, of ``f_int`` (as ``f_int . dx``), of
-        ``f_con`` during the step, and energy dissipated by damping.
+        ``f_con`` during the step, energy dissipated by damping, and
+        ``f_int . (x^(n+1) - x^n) / 2``, the increment that carries the stored energy from
+        step n to n+1/2 (where the accumulated work and the kinetic energy are known).
 
     Returns
     -------
@@ -79,6 +81,7 @@ def central_difference_update(x, v, f_ext, f_int, f_con, inv_mass, mass, alpha, 
     wint = 0.0
     wcon = 0.0
     diss = 0.0
+    half = 0.0
     kin = 0.0
     for n in prange(x.shape[0]):
         h = 0.5 * alpha[n] * dt
@@ -93,12 +96,14 @@ def central_difference_update(x, v, f_ext, f_int, f_con, inv_mass, mass, alpha, 
                 wcon += f_con[n, i] * dx
                 diss += alpha[n] * mass[n] * dx * dx / dt
                 kin += 0.5 * mass[n] * vp * vp
+                half += 0.5 * dt * f_int[n, i] * vp
                 v[n, i] = vp
                 x[n, i] += dt * vp
     out[0] = wext
     out[1] = wint
     out[2] = wcon
     out[3] = diss
+    out[4] = half
     return kin
 
 

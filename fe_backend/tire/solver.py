@@ -1,0 +1,543 @@
+"""Explicit central-difference solver: lumped mass, automatic stable time step with optional
+mass scaling, follower pressure, gravity, mass-proportional nodal damping, a rigid rim body
+tied to bead nodes, contacts, energy accounting checked during the run, and an early stop on
+instability.
+
+Energy balance (all in J, accumulated from the start of the run)::
+
+    KE + E_int + E_damp + E_contact - W_ext - W_reaction - KE_0 = error
+
+``KE`` kinetic energy (nodes and rigid body), ``E_int`` stored element energy (a state
+function: Mooney-Rivlin + hourglass + membrane), ``E_damp`` energy dissipated by the nodal
+damping, ``E_contact = -W_contact`` energy taken by contacts (penalty storage and friction),
+``W_ext`` work of pressure, gravity and applied loads, ``W_reaction`` work of the reactions
+of prescribed rigid-body velocities, ``KE_0`` the kinetic energy of initial velocities.
+``error / scale`` with ``scale = max(|W_ext| + |W_reaction| + KE_0, KE + E_int)`` is the
+energy-balance error reported.
+
+References
+----------
+Belytschko, T., Liu, W. K. and Moran, B. (2000). Nonlinear Finite Elements for Continua and
+Structures, Wiley: box 6.1 (central difference), sec. 6.2.3 (energy balance check), sec. 6.6
+(critical time step).
+"""
+
+from __future__ import annotations
+
+import math
+import time as _time
+from dataclasses import dataclass, field
+from typing import Callable, Sequence
+
+import numpy as np
+
+from .._jit import get_threads, set_threads
+from .._kernels import fe_assemble
+
+__all__ = ["InstabilityError", "RigidBody", "ExplicitModel", "ExplicitSolver", "RunResult",
+           "smooth_ramp"]
+
+
+class InstabilityError(RuntimeError):
+    """The run went unstable (NaN, inverted element, or energy balance blow-up); the message
+    says when, and the last energies."""
+
+
+def smooth_ramp(value: float, t_ramp_s: float, t_start_s: float = 0.0) -> Callable[[float], float]:
+    """``value * (1 - cos(pi tau)) / 2`` for ``tau = (t - t_start) / t_ramp`` in [0, 1], then
+    ``value``: a ramp with zero rate at both ends (no shock wave)."""
+    if t_ramp_s <= 0:
+        return lambda t: value if t >= t_start_s else 0.0
+
+    def f(t: float) -> float:
+        tau = (t - t_start_s) / t_ramp_s
+        if tau <= 0.0:
+            return 0.0
+        if tau >= 1.0:
+            return value
+        return value * 0.5 * (1.0 - math.cos(math.pi * tau))
+
+    return f
+
+
+def _rotation(phi: np.ndarray) -> np.ndarray:
+    """Rotation matrix of the rotation vector ``phi`` (rad), Rodrigues' formula."""
+    th = float(np.linalg.norm(phi))
+    if th < 1e-300:
+        return np.eye(3)
+    k = phi / th
+    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    return np.eye(3) + math.sin(th) * K + (1 - math.cos(th)) * (K @ K)
+
+
+@dataclass
+class RigidBody:
+    """A rigid body (the rim) with its own mass and inertia, carrying tied nodes.
+
+    Parameters
+    ----------
+    nodes : (n,) int
+        Nodes tied to the body (bead nodes); their lumped mass is added to the body.
+    mass_kg : float (kg)
+        Mass of the body itself (rim, hub).
+    inertia_kg_m2 : (3, 3) float (kg m^2)
+        Inertia tensor of the body itself about ``centre_m``, in the world frame at t = 0.
+    centre_m : (3,) float (m)
+        Centre of mass of the body itself (the wheel centre).
+    fixed : 6 bools
+        Degrees of freedom of the body prescribed by ``prescribed_velocity``: translations
+        x, y, z then rotations about the world x, y, z axes.
+    prescribed_velocity : callable ``t_s -> (6,)`` (m/s, rad/s), optional
+        Velocity of the fixed dofs (default zero: held).
+    load : callable ``t_s -> (6,)`` (N, N m), optional
+        Spindle force and moment (about the body centre) applied to the body.
+    """
+
+    nodes: np.ndarray
+    mass_kg: float
+    inertia_kg_m2: np.ndarray
+    centre_m: np.ndarray
+    fixed: Sequence[bool] = (False,) * 6
+    prescribed_velocity: Callable[[float], np.ndarray] | None = None
+    load: Callable[[float], np.ndarray] | None = None
+
+    def __post_init__(self) -> None:
+        self.nodes = np.asarray(self.nodes, dtype=np.int64)
+        self.inertia_kg_m2 = np.asarray(self.inertia_kg_m2, dtype=np.float64).reshape(3, 3)
+        self.centre_m = np.asarray(self.centre_m, dtype=np.float64).reshape(3)
+        self.fixed = np.asarray(self.fixed, dtype=bool).reshape(6)
+        if self.mass_kg < 0:
+            raise ValueError(f"RigidBody.mass_kg must be >= 0, got {self.mass_kg}")
+
+
+@dataclass
+class ExplicitModel:
+    """Everything the explicit solver integrates.
+
+    Parameters
+    ----------
+    X : (n_nodes, 3) float (m)
+        Reference node coordinates.
+    element_sets : list
+        Objects with ``add_internal_forces(x, f_int) -> energy``, ``element_dt()``,
+        ``lumped_mass(n)``, ``physical_mass(n)`` and ``density_scale`` (HexSet, MembraneSet).
+    pressure_faces : PressureSet, optional
+        Faces loaded by the follower pressure ``pressure_Pa(t)``.
+    pressure_Pa : callable ``t_s -> Pa``, optional
+    gravity_m_per_s2 : (3,) float (m/s^2), default 0
+    alpha_per_s : (n_nodes,) float (1/s), optional
+        Mass-proportional nodal damping ``alpha = 2 zeta omega``.
+    fixed : (n_nodes, 3) bool, optional
+        Node dofs held at their initial position (zero velocity: no work).
+    body : RigidBody, optional
+    contacts : list, optional
+        Objects with ``add_forces(x, v, t, dt, f_con) -> stored_energy`` (see
+        :mod:`fe_backend.contact`).
+    nodal_load : callable ``(t_s, x, f_ext) -> None``, optional
+        Adds further external nodal forces (N) to ``f_ext``.
+    point_mass_kg : (n_nodes,) float, optional
+        Extra nodal masses (kg).
+    """
+
+    X: np.ndarray
+    element_sets: list
+    pressure_faces: object | None = None
+    pressure_Pa: Callable[[float], float] | None = None
+    gravity_m_per_s2: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    alpha_per_s: np.ndarray | None = None
+    fixed: np.ndarray | None = None
+    body: RigidBody | None = None
+    contacts: list = field(default_factory=list)
+    nodal_load: Callable | None = None
+    point_mass_kg: np.ndarray | None = None
+
+    @property
+    def n_nodes(self) -> int:
+        return int(self.X.shape[0])
+
+
+@dataclass
+class RunResult:
+    """Output of :meth:`ExplicitSolver.run`: ``history`` columns (SI, names end with the unit
+    token), the final energy-balance error, and run statistics."""
+
+    history: dict
+    energy_balance_error: float
+    max_energy_balance_error: float
+    steps: int
+    dt_s: float
+    wall_s: float
+    element_updates: int
+
+    @property
+    def element_updates_per_s(self) -> float:
+        return self.element_updates / self.wall_s if self.wall_s > 0 else float("nan")
+
+
+class ExplicitSolver:
+    """Central-difference integration of an :class:`ExplicitModel`.
+
+    Parameters
+    ----------
+    model : ExplicitModel
+    dt_s : float (s), optional
+        Time step; default ``safety * min(element dt)``.
+    safety : float (1), default 0.8
+        Fraction of the smallest element time step used.
+    target_dt_s : float (s), optional
+        Mass scaling: the density of every element whose stable step is below
+        ``target_dt_s / safety`` is raised by ``(target_dt_s / (safety dt_e))^2`` so that
+        ``target_dt_s`` is stable. The added mass is reported in ``mass_scaling``.
+    energy_tolerance : float (1), default 0.02
+        Reported balance errors above this mark the run as not closing (see ``RunResult``).
+    stop_tolerance : float (1), default 0.25
+        Balance error at which the run stops with :class:`InstabilityError`.
+    threads : int, optional
+        Threads used by the kernels during :meth:`run`. Default: 1 below
+        ``SERIAL_BELOW_ELEMENTS`` elements (a parallel launch costs more than a small mesh's
+        work, and far more on a loaded machine), else all of ``NUMBA_NUM_THREADS``.
+    """
+
+    SERIAL_BELOW_ELEMENTS = 20000
+
+    def __init__(self, model: ExplicitModel, dt_s: float | None = None, safety: float = 0.8,
+                 target_dt_s: float | None = None, energy_tolerance: float = 0.02,
+                 stop_tolerance: float = 0.25, threads: int | None = None):
+        self.model = model
+        n_el = sum(es.n_elements for es in model.element_sets)
+        if threads is None:
+            threads = 1 if n_el < self.SERIAL_BELOW_ELEMENTS else get_threads()
+        if threads < 1:
+            raise ValueError(f"threads must be >= 1, got {threads}")
+        self.threads = int(threads)
+        n = model.n_nodes
+        if not (0 < safety <= 1):
+            raise ValueError(f"safety must be in (0, 1], got {safety}")
+        self.safety = safety
+        self.energy_tolerance = energy_tolerance
+        self.stop_tolerance = stop_tolerance
+        physical = np.zeros(n)
+        for es in model.element_sets:
+            es.density_scale[:] = 1.0
+            physical += es.physical_mass(n)
+        if model.point_mass_kg is not None:
+            physical += np.asarray(model.point_mass_kg, dtype=np.float64)
+        dt_min = min(float(es.element_dt().min()) for es in model.element_sets
+                     if es.n_elements)
+        if target_dt_s is not None:
+            for es in model.element_sets:
+                if es.n_elements:
+                    ratio = target_dt_s / (safety * es.element_dt())
+                    es.density_scale[:] = np.maximum(1.0, ratio**2)
+        mass = np.zeros(n)
+        for es in model.element_sets:
+            mass += es.lumped_mass(n)
+        if model.point_mass_kg is not None:
+            mass += np.asarray(model.point_mass_kg, dtype=np.float64)
+        self.physical_mass = physical
+        self.mass = mass
+        self.mass_scaling = {
+            "target_dt_s": target_dt_s,
+            "stable_dt_unscaled_s": safety * dt_min,
+            "added_mass_kg": float(mass.sum() - physical.sum()),
+            "added_mass_fraction": float((mass.sum() - physical.sum()) / physical.sum()),
+        }
+        stable = safety * min(float(es.element_dt().min()) for es in model.element_sets
+                              if es.n_elements)
+        if dt_s is None:
+            dt_s = stable
+        elif dt_s > stable * (1 + 1e-12):
+            raise ValueError(f"dt_s = {dt_s:.3e} s exceeds the stable step {stable:.3e} s "
+                             "(use target_dt_s for mass scaling)")
+        self.dt = float(dt_s)
+
+        free = np.ones((n, 3), dtype=bool)
+        if model.fixed is not None:
+            free &= ~np.asarray(model.fixed, dtype=bool).reshape(n, 3)
+        self.body = model.body
+        if self.body is not None:
+            free[self.body.nodes] = False
+            self._init_body()
+        unmassed = np.where(free.any(axis=1) & (mass <= 0))[0]
+        if unmassed.size:
+            raise ValueError(f"node {int(unmassed[0])} is free but has no mass (it belongs to "
+                             "no element): fix it, tie it or give it a point mass")
+        self.free = free
+        self.inv_mass = np.where(mass > 0, 1.0 / np.where(mass > 0, mass, 1.0), 0.0)
+        self.alpha = (np.zeros(n) if model.alpha_per_s is None
+                      else np.ascontiguousarray(model.alpha_per_s, dtype=np.float64))
+        self.x = np.ascontiguousarray(model.X, dtype=np.float64).copy()
+        self.v = np.zeros((n, 3))
+        self.t = 0.0
+        self.f_int = np.zeros((n, 3))
+        self.f_ext = np.zeros((n, 3))
+        self.f_con = np.zeros((n, 3))
+        self.energy = {"kinetic_J": 0.0, "internal_J": 0.0, "damping_J": 0.0,
+                       "contact_J": 0.0, "external_work_J": 0.0, "reaction_work_J": 0.0,
+                       "internal_work_J": 0.0, "contact_stored_J": 0.0,
+                       "initial_kinetic_J": 0.0}
+        self._wext = 0.0
+        self._wint = 0.0
+        self._wcon = 0.0
+        self._wreact = 0.0
+        self._diss = 0.0
+        self._ke = 0.0
+        self._half = 0.0
+        self._out = np.zeros(5)
+        self.steps = 0
+        self.spindle_force = np.zeros(6)
+
+    # rigid body -------------------------------------------------------------------------
+    def _init_body(self) -> None:
+        b = self.body
+        m_nodes = self.mass[b.nodes]
+        Xn = self.model.X[b.nodes]
+        M = b.mass_kg + m_nodes.sum()
+        if M <= 0:
+            raise ValueError("the rigid body has no mass (mass_kg = 0 and no massive tied nodes)")
+        c = (b.mass_kg * b.centre_m + m_nodes @ Xn) / M
+        d0 = b.centre_m - c
+        inertia = b.inertia_kg_m2 + b.mass_kg * (d0 @ d0 * np.eye(3) - np.outer(d0, d0))
+        r = Xn - c
+        inertia = inertia + np.einsum("n,nij->ij", m_nodes,
+                                      np.einsum("ni,ni->n", r, r)[:, None, None] * np.eye(3)
+                                      - np.einsum("ni,nj->nij", r, r))
+        self.body_mass = float(M)
+        self.body_inertia0 = inertia
+        self.body_c = c.copy()
+        self.body_c0 = c.copy()
+        self.body_v = np.zeros(3)
+        self.body_R = np.eye(3)
+        self.body_L = np.zeros(3)
+        self.body_w = np.zeros(3)
+        self.body_r0 = r
+        self.body_rot = np.zeros(3)  # accumulated rotation vector (small-angle sum), rad
+        # the wheel centre (not the mass centre) is the point reported and loaded
+        self.body_centre_offset0 = b.centre_m - c
+
+    def _body_step(self, dt: float) -> None:
+        b = self.body
+        nodes = b.nodes
+        r = self.x[nodes] - self.body_c
+        t = self.t
+        ext = self.f_ext[nodes]
+        parts = {}
+        for name, f in (("ext", ext), ("int", -self.f_int[nodes]), ("con", self.f_con[nodes])):
+            parts[name] = (f.sum(axis=0), np.cross(r, f).sum(axis=0))
+        F_ext, M_ext = parts["ext"]
+        F_ext = F_ext + b.mass_kg * self.model.gravity_m_per_s2
+        M_ext = M_ext + np.cross(self.body_R @ self.body_centre_offset0,
+                                 b.mass_kg * self.model.gravity_m_per_s2)
+        if b.load is not None:
+            load = np.asarray(b.load(t), dtype=np.float64)
+            arm = self.body_R @ self.body_centre_offset0
+            F_ext = F_ext + load[:3]
+            M_ext = M_ext + load[3:] + np.cross(arm, load[:3])
+        F = F_ext + parts["int"][0] + parts["con"][0]
+        Mo = M_ext + parts["int"][1] + parts["con"][1]
+        # force and moment the tire exerts on the rim (what a spindle dynamometer reads)
+        self.spindle_force = np.concatenate([parts["int"][0] + parts["con"][0] + ext.sum(0),
+                                             parts["int"][1] + parts["con"][1]
+                                             + np.cross(r, ext).sum(0)])
+        presc = (np.zeros(6) if b.prescribed_velocity is None
+                 else np.asarray(b.prescribed_velocity(t + 0.5 * dt), dtype=np.float64))
+        v_old, w_old = self.body_v.copy(), self.body_w.copy()
+        # translation
+        v_new = v_old + dt * F / self.body_mass
+        v_new[b.fixed[:3]] = presc[:3][b.fixed[:3]]
+        R_react = self.body_mass * (v_new - v_old) / dt - F
+        # rotation: L += dt M; omega = I^-1 L; prescribed components imposed
+        I_w = self.body_R @ self.body_inertia0 @ self.body_R.T
+        L_trial = self.body_L + dt * Mo
+        w_new = np.linalg.solve(I_w, L_trial)
+        fr = b.fixed[3:]
+        if fr.any():
+            if fr.all():
+                w_new = presc[3:].copy()
+            else:
+                # free components from L_f = I_ff w_f + I_fp w_p
+                fi = ~fr
+                w_new[fr] = presc[3:][fr]
+                w_new[fi] = np.linalg.solve(I_w[np.ix_(fi, fi)],
+                                            L_trial[fi] - I_w[np.ix_(fi, fr)] @ w_new[fr])
+        L_new = I_w @ w_new
+        M_react = (L_new - L_trial) / dt
+        vbar, wbar = 0.5 * (v_old + v_new), 0.5 * (w_old + w_new)
+        self._wext += dt * (F_ext @ vbar + M_ext @ wbar)
+        self._wint -= dt * (parts["int"][0] @ vbar + parts["int"][1] @ wbar)
+        self._wcon += dt * (parts["con"][0] @ vbar + parts["con"][1] @ wbar)
+        self._wreact += dt * (R_react @ vbar + M_react @ wbar)
+        # stored energy n -> n+1/2 on the tied nodes (f_int . v dt/2)
+        self._half -= 0.5 * dt * (parts["int"][0] @ v_new + parts["int"][1] @ w_new)
+        self.body_v, self.body_w, self.body_L = v_new, w_new, L_new
+        self.body_c = self.body_c + dt * v_new
+        dR = _rotation(dt * w_new)
+        self.body_R = dR @ self.body_R
+        self.body_rot = self.body_rot + dt * w_new
+        rr = self.body_r0 @ self.body_R.T
+        self.x[nodes] = self.body_c + rr
+        self.v[nodes] = v_new + np.cross(w_new, rr)
+        self._ke += 0.5 * self.body_mass * v_new @ v_new + 0.5 * w_new @ L_new
+
+    def body_centre(self) -> np.ndarray:
+        """Current position (m) of the wheel centre (the body's ``centre_m``)."""
+        return self.body_c + self.body_R @ self.body_centre_offset0
+
+    # forces -----------------------------------------------------------------------------
+    def _forces(self) -> float:
+        m = self.model
+        self.f_int[:] = 0.0
+        self.f_ext[:] = 0.0
+        self.f_con[:] = 0.0
+        e_int = 0.0
+        for es in m.element_sets:
+            e_int += es.add_internal_forces(self.x, self.f_int)
+        if m.pressure_faces is not None and m.pressure_Pa is not None:
+            p = float(m.pressure_Pa(self.t))
+            if p != 0.0:
+                m.pressure_faces.add_forces(self.x, p, self.f_ext)
+        g = m.gravity_m_per_s2
+        if np.any(g):
+            self.f_ext += self.physical_mass[:, None] * np.asarray(g)[None, :]
+        if m.nodal_load is not None:
+            m.nodal_load(self.t, self.x, self.f_ext)
+        stored = 0.0
+        for c in m.contacts:
+            stored += float(c.add_forces(self.x, self.v, self.t, self.dt, self.f_con))
+        self.energy["contact_stored_J"] = stored
+        return e_int
+
+    def step(self) -> None:
+        """Advance one time step."""
+        dt = self.dt
+        if self.steps == 0:
+            # initial velocities (set by the caller) bring kinetic energy into the balance
+            ke0 = 0.5 * float(np.sum(self.mass[:, None] * self.v**2 * self.free))
+            if self.body is not None:
+                ke0 += 0.5 * self.body_mass * self.body_v @ self.body_v
+                ke0 += 0.5 * self.body_w @ self.body_L
+            self.energy["initial_kinetic_J"] = ke0
+        e_int = self._forces()
+        self._ke = fe_assemble.central_difference_update(
+            self.x, self.v, self.f_ext, self.f_int, self.f_con, self.inv_mass, self.mass,
+            self.alpha, self.free, dt, self._out)
+        self._wext += self._out[0]
+        self._wint += self._out[1]
+        self._wcon += self._out[2]
+        self._diss += self._out[3]
+        self._half = self._out[4]
+        if self.body is not None:
+            self._body_step(dt)
+        self.t += dt
+        self.steps += 1
+        en = self.energy
+        # the work sums telescope to x at n+1/2, where the kinetic energy is known exactly
+        en["kinetic_J"] = self._ke
+        # stored energy at n+1/2, consistent with the work sums and the kinetic energy
+        en["internal_J"] = e_int + self._half
+        en["damping_J"] = self._diss
+        en["contact_J"] = -self._wcon
+        en["external_work_J"] = self._wext
+        en["reaction_work_J"] = self._wreact
+        en["internal_work_J"] = self._wint
+
+    def balance_error(self) -> float:
+        """Relative energy-balance error (1) at the current step (see module docstring)."""
+        en = self.energy
+        lhs = en["kinetic_J"] + en["internal_J"] + en["damping_J"] + en["contact_J"]
+        rhs = en["external_work_J"] + en["reaction_work_J"] + en["initial_kinetic_J"]
+        scale = max(abs(en["external_work_J"]) + abs(en["reaction_work_J"])
+                    + en["initial_kinetic_J"], en["kinetic_J"] + abs(en["internal_J"]), 1e-300)
+        return abs(lhs - rhs) / scale
+
+    def _check(self, check_floor: float) -> float:
+        en = self.energy
+        if not all(math.isfinite(v) for v in en.values()) or not np.isfinite(self.x).all():
+            raise InstabilityError(f"NaN/inf at t = {self.t:.6e} s (step {self.steps}); "
+                                   f"energies {self._energy_text()}")
+        for es in self.model.element_sets:
+            jac = getattr(es, "jac", None)
+            if jac is not None and es.n_elements and jac.min() <= 0:
+                e = int(np.argmin(jac))
+                raise InstabilityError(f"hexahedron {e} inverted (J = {jac[e]:.3g}) at "
+                                       f"t = {self.t:.6e} s (step {self.steps})")
+        err = self.balance_error()
+        scale = max(abs(en["external_work_J"]) + abs(en["reaction_work_J"])
+                    + en["initial_kinetic_J"], en["kinetic_J"] + abs(en["internal_J"]))
+        if scale > check_floor and err > self.stop_tolerance:
+            raise InstabilityError(
+                f"energy balance error {err:.1%} > stop tolerance {self.stop_tolerance:.0%} at "
+                f"t = {self.t:.6e} s (step {self.steps}, dt {self.dt:.3e} s): the run is "
+                f"unstable; energies {self._energy_text()}")
+        return err if scale > check_floor else 0.0
+
+    def _energy_text(self) -> str:
+        return ", ".join(f"{k} {v:.4g}" for k, v in self.energy.items())
+
+    def run(self, t_end_s: float, output_interval_s: float | None = None,
+            probes: dict[str, Callable[["ExplicitSolver"], float]] | None = None,
+            check_every: int = 50, check_floor_J: float = 1e-9,
+            stop_when: Callable[["ExplicitSolver"], bool] | None = None) -> RunResult:
+        """Integrate to ``t_end_s`` (s), recording every ``output_interval_s`` (s).
+
+        ``probes`` maps a column name (with its unit token, e.g. ``"deflection_m"``) to a
+        function of the solver. The energy balance and finiteness are checked every
+        ``check_every`` steps; :class:`InstabilityError` stops the run. ``stop_when`` ends
+        the run early when it returns True (checked at output times).
+        """
+        saved = get_threads()
+        set_threads(min(self.threads, saved))
+        try:
+            return self._run(t_end_s, output_interval_s, probes, check_every, check_floor_J,
+                             stop_when)
+        finally:
+            set_threads(saved)
+
+    def _run(self, t_end_s, output_interval_s, probes, check_every, check_floor_J, stop_when):
+        probes = probes or {}
+        if output_interval_s is None:
+            output_interval_s = max(self.dt, (t_end_s - self.t) / 200)
+        cols = ["t_s", "kinetic_J", "internal_J", "damping_J", "contact_J", "external_work_J",
+                "reaction_work_J", "energy_balance_1"]
+        if self.body is not None:
+            cols += ["rim_x_m", "rim_y_m", "rim_z_m", "rim_rx_rad", "rim_ry_rad", "rim_rz_rad",
+                     "rim_vx_m_per_s", "rim_vy_m_per_s", "rim_vz_m_per_s",
+                     "rim_wx_rad_per_s", "rim_wy_rad_per_s", "rim_wz_rad_per_s",
+                     "spindle_fx_N", "spindle_fy_N", "spindle_fz_N",
+                     "spindle_mx_N_m", "spindle_my_N_m", "spindle_mz_N_m"]
+        cols += list(probes)
+        hist: dict[str, list] = {c: [] for c in cols}
+        max_err = 0.0
+        next_out = self.t
+        wall0 = _time.perf_counter()
+        n_el = sum(es.n_elements for es in self.model.element_sets)
+        steps0 = self.steps
+        err = 0.0
+        while self.t < t_end_s - 0.5 * self.dt:
+            self.step()
+            if self.steps % check_every == 0:
+                err = self._check(check_floor_J)
+                max_err = max(max_err, err)
+            if self.t >= next_out - 0.5 * self.dt:
+                next_out += output_interval_s
+                err = self._check(check_floor_J)
+                max_err = max(max_err, err)
+                en = self.energy
+                row = [self.t, en["kinetic_J"], en["internal_J"], en["damping_J"],
+                       en["contact_J"], en["external_work_J"], en["reaction_work_J"], err]
+                if self.body is not None:
+                    row += list(self.body_centre()) + list(self.body_rot) + list(self.body_v)
+                    row += list(self.body_w) + list(self.spindle_force)
+                row += [float(p(self)) for p in probes.values()]
+                for c, val in zip(cols, row):
+                    hist[c].append(val)
+                if stop_when is not None and stop_when(self):
+                    break
+        err = self._check(check_floor_J)
+        max_err = max(max_err, err)
+        wall = _time.perf_counter() - wall0
+        history = {c: np.asarray(v, dtype=np.float64) for c, v in hist.items()}
+        return RunResult(history=history, energy_balance_error=err,
+                         max_energy_balance_error=max_err, steps=self.steps - steps0,
+                         dt_s=self.dt, wall_s=wall,
+                         element_updates=(self.steps - steps0) * n_el)
