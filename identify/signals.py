@@ -682,6 +682,17 @@ def _projected_rss(tt, y, s, w, drift):
     return float(r @ r)
 
 
+def _require_crossings(t, y, n_min: int = 4):
+    """At least ``n_min`` sign changes about the least-squares line: an oscillation."""
+    yd = y - np.polyval(np.polyfit(t - t[0], y, 1), t - t[0])
+    n = int(np.count_nonzero(np.diff(np.signbit(yd))))
+    if n < n_min:
+        raise IdentificationError(
+            f"no oscillation: the record crosses its mean line {n} times (at least {n_min} "
+            "needed, i.e. two cycles)"
+        )
+
+
 def _initial_guess(t, y, drift):
     """Start for the fit: the log decrement if usable, else a grid over the damping ratio at the
     spectral frequency (the linear parameters are projected out at each grid point)."""
@@ -695,6 +706,7 @@ def _initial_guess(t, y, drift):
     if not f0 > 0:
         raise IdentificationError("no oscillation found (the spectrum peaks at 0 Hz)")
     _check_oscillation(t, y, f0)
+    _require_crossings(t, y)
     w0 = 2 * math.pi * f0
     tt = t - t[0]
     best = None
@@ -773,6 +785,8 @@ def damped_sine_fit(
         raise IdentificationError("damped-sinusoid fit is singular (no oscillation?)") from None
     sigma, omega_d = float(p[-2]), float(abs(p[-1]))
     c2 = cov[-2:, -2:]
+    if not (np.all(np.isfinite(c2)) and c2[0, 0] > 0 and c2[1, 1] > 0):
+        raise IdentificationError("damped-sinusoid fit is degenerate (no oscillation?)")
     if not sigma > 2 * math.sqrt(c2[0, 0]):
         raise IdentificationError(
             f"the signal does not decay: fitted decay rate {sigma:.4g} 1/s, standard error "

@@ -178,11 +178,16 @@ def linear_range_slope(x, y, *, min_fraction: float = 0.3, n_grid: int = 20,
     return SlopeResult(b, sb, a, sa, (float(lo), float(hi)), int(sel.sum()), float(tq), linear, s)
 
 
-def _local_poly(x, y, r, degree):
+def _local_poly(x, y, r, degree, two_sided=False):
     """Polynomial of ``degree`` in ``u = x / r`` fitted by least squares; returns the slope at
-    ``x = 0`` (coefficient of u, divided by r), its standard error, intercept and its error."""
+    ``x = 0`` (coefficient of u, divided by r), its standard error, intercept and its error.
+
+    For data on both sides of zero, degree 2 and 3 also carry ``u |u|``: tire force curves are
+    odd with a ``s |s|`` term (brush model), which no polynomial in ``u`` represents."""
     u = x / r
     X = np.vander(u, degree + 1, increasing=True)
+    if two_sided and degree >= 2:
+        X = np.column_stack([X, u * np.abs(u)])
     n, p = X.shape
     coef, *_ = np.linalg.lstsq(X, y, rcond=None)
     res = y - X @ coef
@@ -206,15 +211,16 @@ def slope_at_zero(x, y, *, x_max: float | None = None, degree: int | None = None
     """Slope at ``x = 0`` by a local polynomial over ``|x| <= r``, the region chosen to minimise
     the estimated mean-square error of the slope.
 
-    A polynomial of ``degree`` (default 2 for one-sided data, 3 when both signs are present;
-    its linear coefficient is the slope at zero, so the curvature of a saturating curve does
-    not bias it to first order) is fitted on regions ``|x| <= r_1 < r_2 < ...`` (a geometric
+    A polynomial of ``degree`` (default 2; with data on both sides of zero a ``x |x|`` term is
+    added, the shape of the brush model; its linear coefficient is the slope at zero, so the
+    curvature of a saturating curve does not bias it to first order) is fitted on regions ``|x| <= r_1 < r_2 < ...`` (a geometric
     grid of the sorted ``|x|``). For each region the bias of that slope is estimated as its
     difference from the slope of a polynomial one degree higher, and the region with the
     smallest ``bias^2 + se^2`` is kept: narrow regions lose on variance, wide ones on bias.
     ``x_max`` fixes the region instead; with ``degree=1`` and ``x_max=0.1`` this is the study's
     straight line through 0-10 % slip (Eq. 6-18). Standard errors use one noise level for all
-    regions, from the second differences of ``y`` ordered by ``x``; the reported
+    regions, from the second differences of ``y`` ordered by ``x`` (or the residual of
+    the widest higher-order fit, if smaller); the reported
     ``slope_std`` is the root of the estimated mean-square error (bias included).
 
     Parameters
@@ -243,7 +249,7 @@ def slope_at_zero(x, y, *, x_max: float | None = None, degree: int | None = None
     x, y = _xy(x, y, xname, yname, min_points=3)
     two_sided = (x > 0).any() and (x < 0).any()
     if degree is None:
-        degree = 3 if two_sided else 2
+        degree = 2
     if not 1 <= degree <= 3:
         raise IdentificationError(f"degree must be 1, 2 or 3, got {degree}")
     if min_points is None:
@@ -262,12 +268,17 @@ def slope_at_zero(x, y, *, x_max: float | None = None, degree: int | None = None
     # region's standard error does not rest on a handful of residual degrees of freedom
     order = np.argsort(x, kind="stable")
     noise = _diff_noise(y[order])
+    # sparse samples of a curved response inflate the difference estimate: the residual of
+    # the widest higher-order fit bounds it from above too
+    if x.size > degree + 6:
+        s_wide = _local_poly(x, y, float(np.max(ax)), min(degree + 1, 3), two_sided)[4]
+        noise = min(noise, s_wide) if noise > 0 else s_wide
     fits = []
     for r in radii:
         sel = ax <= r * (1 + 1e-12)
         if int(sel.sum()) < min_points:
             continue
-        b, sb, a, sa, s_res = _local_poly(x[sel], y[sel], r, degree)
+        b, sb, a, sa, s_res = _local_poly(x[sel], y[sel], r, degree, two_sided)
         if noise > 0:
             scale = noise / max(s_res, 1e-300)
             sb, sa = sb * scale, sa * scale
@@ -280,7 +291,7 @@ def slope_at_zero(x, y, *, x_max: float | None = None, degree: int | None = None
     mse = []
     for r, sel, b, sb, *_ in fits:
         if degree < 3 and int(sel.sum()) > degree + 4:
-            b_hi, sb_hi, _, _, s_hi = _local_poly(x[sel], y[sel], r, degree + 1)
+            b_hi, sb_hi, _, _, s_hi = _local_poly(x[sel], y[sel], r, degree + 1, two_sided)
             if noise > 0:
                 sb_hi *= noise / max(s_hi, 1e-300)
             bias2 = max((b - b_hi) ** 2 - max(sb_hi**2 - sb**2, 0.0), 0.0)

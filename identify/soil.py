@@ -211,7 +211,8 @@ def bekker_fit(plates, *, n0: float = 0.8) -> BekkerResult:
 @dataclass(frozen=True)
 class MohrCoulombResult:
     """Mohr-Coulomb strength: cohesion ``c`` (Pa), friction angle ``phi`` (rad), standard
-    errors, and the correlation of ``c`` and ``tan(phi)``."""
+    errors, the correlation of ``c`` and ``tan(phi)``, and the residual degrees of freedom
+    ``dof`` (with few runs, use a Student-t quantile for intervals: 2.78 for dof = 4)."""
 
     c: float
     c_std: float
@@ -219,13 +220,14 @@ class MohrCoulombResult:
     phi_std: float
     corr_c_tanphi: float
     n_points: int
+    dof: int = 0
 
     def as_dict(self) -> dict:
         return {
             "c_Pa": self.c, "c_Pa_std": self.c_std,
             "phi_rad": self.phi, "phi_rad_std": self.phi_std,
             "phi_deg": math.degrees(self.phi), "phi_deg_std": math.degrees(self.phi_std),
-            "corr_c_tanphi": self.corr_c_tanphi, "n_points": self.n_points,
+            "corr_c_tanphi": self.corr_c_tanphi, "n_points": self.n_points, "dof": self.dof,
         }
 
 
@@ -260,6 +262,7 @@ def mohr_coulomb_fit(sigma_Pa, tau_max_Pa) -> MohrCoulombResult:
         phi_std=float(math.sqrt(cov[1, 1]) / (1 + tp * tp)),
         corr_c_tanphi=float(cov[0, 1] / math.sqrt(cov[0, 0] * cov[1, 1])) if cov[0, 0] > 0 and cov[1, 1] > 0 else 0.0,
         n_points=int(s.size),
+        dof=int(s.size - 2),
     )
 
 

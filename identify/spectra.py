@@ -138,15 +138,16 @@ def amplitude_spectrum(t, y, *, window: str = "hann", pad_factor: int = 8,
     return Spectrum(freq, amp, 1.0 / (y.size * dt), window, int(pad_factor))
 
 
-def rotation_exclusions(rotation_hz, f_max: float, halfwidth_hz: float) -> list[tuple[float, float]]:
-    """Bands ``k f_r -+ halfwidth`` (Hz) for every rotation frequency ``f_r`` and every harmonic
-    ``k >= 1`` up to ``f_max``."""
+def rotation_exclusions(rotation_hz, f_max: float, halfwidth_hz: float,
+                        n_harmonics: int = 4) -> list[tuple[float, float]]:
+    """Bands ``k f_r -+ halfwidth`` (Hz) for every rotation frequency ``f_r`` and harmonics
+    ``k = 1 .. n_harmonics`` below ``f_max``."""
     bands = []
     for fr in np.atleast_1d(np.asarray(rotation_hz, dtype=float)):
         if not (math.isfinite(fr) and fr > 0):
             raise IdentificationError(f"rotation frequency must be finite and > 0 Hz, got {fr!r}")
         k = 1
-        while k * fr - halfwidth_hz <= f_max:
+        while k <= n_harmonics and k * fr - halfwidth_hz <= f_max:
             bands.append((k * fr - halfwidth_hz, k * fr + halfwidth_hz))
             k += 1
     return bands
@@ -232,13 +233,15 @@ def spectral_peak(t, y, *, f_min: float = 0.0, f_max: float | None = None,
 
 
 def first_mode(t, y, *, rotation_hz, f_min: float = 0.0, f_max: float | None = None,
-               halfwidth_hz: float | None = None, rel_height: float = 0.2,
+               halfwidth_hz: float | None = None, n_harmonics: int = 4,
+               rel_height: float = 0.2, floor_factor: float = 10.0,
+               prominence: float = 0.5,
                window: str = "hann", pad_factor: int = 8) -> SpectralPeak:
     """First structural mode of a drum-cleat (or rolling) record: the lowest-frequency spectral
     peak that is not a rotation line.
 
-    The rotation frequencies of drum and wheel and all their harmonics are excluded
-    (``k f_r -+ halfwidth_hz``); among the remaining local maxima higher than ``rel_height``
+    The rotation frequencies of drum and wheel and their first ``n_harmonics`` harmonics are
+    excluded (``k f_r -+ halfwidth_hz``); among the remaining local maxima higher than ``rel_height``
     times the largest, the lowest in frequency is returned.
 
     Parameters
@@ -253,10 +256,18 @@ def first_mode(t, y, *, rotation_hz, f_min: float = 0.0, f_max: float | None = N
     f_min, f_max : float (Hz)
         Search band; default 0 to Nyquist.
     halfwidth_hz : float (Hz), optional
-        Half width of each excluded band; default ``max(3 / T, 0.05 f_r_min)`` (three raw
-        resolution bins, the Hann main lobe is two).
+        Half width of each excluded band; default ``max(3 / T, 0.05 f_r)`` (three raw
+        resolution bins, the Hann main lobe is two); bands may overlap.
+    n_harmonics : int
+        Harmonics of each rotation frequency excluded (default 4).
     rel_height : float
         A candidate must reach this fraction of the largest remaining peak.
+    prominence : float
+        A candidate's prominence must be at least this fraction of its height (a ripple on
+        the flank of a peak is not a peak).
+    floor_factor : float
+        A candidate must rise this many times above the spectral floor (the median amplitude
+        of the searched band), so that leakage skirts and noise are not taken for a mode.
 
     Raises
     ------
@@ -272,16 +283,30 @@ def first_mode(t, y, *, rotation_hz, f_min: float = 0.0, f_max: float | None = N
     fr = np.atleast_1d(np.asarray(rotation_hz, dtype=float))
     if halfwidth_hz is None:
         halfwidth_hz = max(3.0 * spec.df_raw, 0.05 * float(np.min(fr)))
-    excl = rotation_exclusions(fr, f_max, halfwidth_hz)
+    excl = rotation_exclusions(fr, f_max, halfwidth_hz, n_harmonics)
     allowed = _mask(spec.freq, f_min, f_max, excl)
+    from scipy.signal import find_peaks
+
     a = spec.amplitude
-    interior = np.zeros_like(allowed)
-    interior[1:-1] = allowed[1:-1] & allowed[:-2] & allowed[2:] & (a[1:-1] >= a[:-2]) & (a[1:-1] > a[2:])
-    cand = np.flatnonzero(interior)
+    am = np.where(allowed, a, 0.0)
+    idx, props = find_peaks(am, prominence=0.0)
+    # a mode is a local maximum inside the allowed band that stands out from its own skirt
+    # (prominence at least half its height), not a ripple on the flank of another peak
+    keep = (idx > 0) & (idx < a.size - 1)
+    keep &= allowed[np.clip(idx - 1, 0, a.size - 1)] & allowed[np.clip(idx + 1, 0, a.size - 1)]
+    keep &= props["prominences"] >= prominence * am[idx]
+    cand = idx[keep]
     if cand.size == 0:
         raise IdentificationError(
             "no structural mode found outside the rotation lines and their harmonics; widen "
             "the search band or check rotation_hz"
+        )
+    floor = float(np.median(a[allowed]))
+    cand = cand[a[cand] >= floor_factor * floor]
+    if cand.size == 0:
+        raise IdentificationError(
+            f"no structural mode found outside the rotation lines and their harmonics: no peak "
+            f"rises {floor_factor:g} times above the spectral floor ({floor:.3g})"
         )
     top = a[cand].max()
     cand = cand[a[cand] >= rel_height * top]
