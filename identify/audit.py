@@ -79,7 +79,13 @@ _DECAY_TABLES = {"6-4": ("k_btheta", "c_btheta", "I_by", True),
                  "6-12": ("k_l", "c_l", "m_wheel", False),
                  "6-13": ("k_l_tot_soil", "c_l_soil", "m_wheel", False)}
 # Stiffnesses that rise with inflation pressure (pneumatic stiffening of the carcass).
-_RISING_WITH_PRESSURE = ("k_tot", "f", "k_btheta", "k_by", "k_bgamma", "k_l")
+_PNEUMATIC = "inflation pressure stiffens the carcass, so it should rise"
+# (symbol, axis, +1 rising / -1 falling, reason)
+_TRENDS = tuple((s, "pressure", 1, _PNEUMATIC)
+                for s in ("k_tot", "f", "k_btheta", "k_by", "k_bgamma", "k_l")) + (
+    ("R_e_soil", "load", -1, "a heavier load deflects and sinks the tire more, so it should fall"),
+    ("2a_soil", "load", 1, "a heavier load deflects and sinks the tire more, so the contact "
+     "lengthens"))
 _GENERIC_UNITS = {"c_c": None, "omega": "rad_per_s", "omega_n": "rad_per_s",
                   "omega_d": "rad_per_s", "delta": "1", "xi": "1", "tau_d": "s",
                   "y_l_ss": "m", "y_l_ss_soil": "m", "k_k_soil/v_tr": "N_s_per_m"}
@@ -678,16 +684,29 @@ def _mass_check(a: _Auditor, table: str, k: _Value, wn_args, wn_func, mass, mass
                           ok, "" if ok else "mass_inertia_inconsistency"))
     if ok:
         return
-    others = {kk: v[0] for kk, v in a.masses.items() if (kk.startswith("I") == rotational)
-              and kk != mass_key}
-    near = min(others.items(), key=lambda kv: abs(kv[1] - m_imp), default=None)
-    hint = ""
-    if near is not None and abs(near[1] - m_imp) < abs(m - m_imp) and lo <= near[1] <= hi:
-        hint = f"; it fits {near[0]} = {near[1]:g}"
-    a.add("mass_inertia_inconsistency", [table], [k.symbol, mass_key],
-          f"Table {table}: {k.symbol} / omega_n^2 implies {what} of {_span(lo, hi)} "
-          f"{unit_si.replace('_m2', ' m^2')}, but c_c uses {mass_key} = {m:g}{hint}",
-          (k.load, k.pressure), m, _round(m_imp), unit_si, "m = k / omega_n^2")
+    f = a.add("mass_inertia_inconsistency", [table], [k.symbol, mass_key],
+              f"Table {table}: {k.symbol} / omega_n^2 is not the {mass_key} = {m:g} "
+              f"{unit_si.replace('_m2', ' m^2')} that c_c uses",
+              (k.load, k.pressure), m, _round(m_imp), unit_si, "m = k / omega_n^2")
+    f._ranges = getattr(f, "_ranges", []) + [(lo, hi)]
+    f._mass = (what, unit_si.replace("_m2", " m^2"), mass_key, rotational)
+
+
+def _finish_mass_message(a: _Auditor, f: Finding) -> None:
+    what, u, mass_key, rotational = f._mass
+    lo = min(r[0] for r in f._ranges)
+    hi = max(r[1] for r in f._ranges)
+    vals = ", ".join(f"{v:.3g}" for v in f.found)
+    m = f.expected[0]
+    bound = f"at most {hi:.3g}" if m > hi else f"at least {lo:.3g}"
+    f.message += (f": it implies {what} of {vals} {u} ({bound} {u} within the printed "
+                  "digits" + (" and one output interval on each period" if f.tables[0] in
+                              a.quantised else "") + ")")
+    others = {k: v[0] for k, v in a.masses.items() if k.startswith("I") == rotational
+              and k != mass_key}
+    fits = [k for k, v in others.items() if all(r[0] <= v <= r[1] for r in f._ranges)]
+    if fits:
+        f.message += f", consistent with {fits[0]} = {others[fits[0]]:g} {u}"
 
 
 def _span(lo: float, hi: float) -> str:
@@ -736,21 +755,29 @@ def _check_cross_tables(a: _Auditor) -> None:
 
 
 def _check_trends(a: _Auditor) -> None:
-    for symbol in _RISING_WITH_PRESSURE:
+    """Monotonic trends that physics requires, in the detail tables (summaries repeat them)."""
+    for symbol, axis, sign, why in _TRENDS:
         for table in a.tables():
             if table in _IN_PLANE_SUMMARY or table in _OUT_OF_PLANE_SUMMARY:
                 continue
             conds = a.conditions(table, symbol)
-            loads = sorted({c[0] for c in conds}, key=lambda x: -1 if x is None else x)
-            for load in loads:
-                seq = [a.index[(table, symbol)][c] for c in conds if c[0] == load]
-                for v0, v1 in zip(seq, seq[1:]):
-                    if v1.si < v0.si - (v0.h + v1.h):
+            if axis == "pressure":
+                groups = sorted({c[0] for c in conds}, key=lambda x: -1 if x is None else x)
+                seqs = [[c for c in conds if c[0] == g] for g in groups]
+            else:
+                seqs = [sorted((c for c in conds if c[1] == p and c[0] is not None),
+                               key=lambda c: c[0]) for p in sorted({c[1] for c in conds})]
+            for seq in seqs:
+                vals = [a.index[(table, symbol)][c] for c in seq]
+                for v0, v1 in zip(vals, vals[1:]):
+                    if sign * (v1.si - v0.si) < -(v0.h + v1.h):
+                        word = "falls" if sign > 0 else "rises"
+                        what = "inflation pressure" if axis == "pressure" else "vertical load"
                         a.add("implausible_trend", [table], [symbol],
-                              f"{symbol} falls as inflation pressure rises (Table {table}); "
-                              "inflation pressure stiffens the carcass, so it should rise",
-                              (v1.load, v1.pressure), f">= {_round(v0.si)}", v1.si, v1.unit_si,
-                              "rises with pressure")
+                              f"{symbol} {word} as {what} rises (Table {table}); {why}",
+                              (v1.load, v1.pressure),
+                              f"{'>=' if sign > 0 else '<='} {_round(v0.si)}", v1.si, v1.unit_si,
+                              f"{'rises' if sign > 0 else 'falls'} with {axis}")
 
 
 # ---------------------------------------------------------------------------- materials
@@ -859,20 +886,29 @@ def _check_tire_materials(a: _Auditor, cards: list[dict]) -> None:
             add(card, ["density_kg_m3"], f"{name}: density {rho:g} kg/m^3 is below any "
                 f"solid rubber compound (>= {_LIGHTEST_RUBBER_DENSITY:g} kg/m^3)",
                 f">= {_LIGHTEST_RUBBER_DENSITY:g}", rho, "kg_per_m3")
+        bad_sign, swapped = [], []
         for layer in ("layer1", "layer2"):
             e, g = card.get(f"{layer}_E_MPa"), card.get(f"{layer}_G_MPa")
             if e is None or g is None:
                 continue
             if e <= 0 or g <= 0:
-                add(card, [f"{layer}_E_MPa", f"{layer}_G_MPa"], f"{name}: {layer} moduli must "
-                    "be positive", "> 0", min(e, g), "Pa")
+                bad_sign.append((layer, e, g))
             elif g > e:
-                add(card, [f"{layer}_E_MPa", f"{layer}_G_MPa"],
-                    f"{name}: {layer} shear modulus {g / 1e6:g} MPa exceeds its fibre-direction "
-                    f"Young's modulus {e / 1e6:g} MPa (G/E = {g / e:.0f}); a cord layer has G << "
-                    "E, and read as isotropic it needs nu = E/(2G) - 1 = "
-                    f"{e / (2 * g) - 1:.4f}, at the limit -1: E and G look exchanged",
-                    "G < E", g / e, "1")
+                swapped.append((layer, e, g))
+        if bad_sign:
+            cols = [f"{ly}_{m}_MPa" for ly, _, _ in bad_sign for m in ("E", "G")]
+            add(card, cols, f"{name}: fibre-layer moduli must be positive", "> 0",
+                min(min(e, g) for _, e, g in bad_sign), "Pa")
+        if swapped:
+            layer, e, g = swapped[0]
+            layers = " and ".join(ly for ly, _, _ in swapped)
+            cols = [f"{ly}_{m}_MPa" for ly, _, _ in swapped for m in ("E", "G")]
+            add(card, cols,
+                f"{name}: {layers} shear modulus {g / 1e6:g} MPa exceeds the fibre-direction "
+                f"Young's modulus {e / 1e6:g} MPa (G/E = {g / e:.0f}); a cord layer has G << E, "
+                "and read as isotropic it needs nu = E/(2G) - 1 = "
+                f"{e / (2 * g) - 1:.4f}, at the limit -1: E and G look exchanged",
+                "G < E", g / e, "1")
 
 
 def _check_soil_cards(a: _Auditor, cards: list[dict]) -> None:
@@ -966,6 +1002,8 @@ def audit_tables(rows: str | Path | Sequence[PrintedRow] | None = None, *,
         _check_soil_cards(a, read_soil_cards(soil_cards or None))
     findings = list(a.groups.values())
     for f in findings:
+        if hasattr(f, "_mass"):
+            _finish_mass_message(a, f)
         worst = getattr(f, "_worst", None)
         if worst is not None:
             f.message += f" (off by up to {worst:.2%}; tolerance {f._tol:.2%})"

@@ -205,6 +205,16 @@ def test_falling_stiffness_with_pressure_is_an_implausible_trend(clean_rows, tmp
     assert _has(report, "implausible_trend", "6-1", "k_tot")
 
 
+def test_rolling_radius_rising_with_load_is_an_implausible_trend(clean_rows, tmp_path):
+    """R_e on soil printed larger at 9 kN than at 6 kN: a heavier load must deflect and sink
+    the tire more."""
+    rows = _edit(clean_rows, "6-6", "R_e_soil",
+                 lambda r: {**r, "value": f"{float(r['value']) * 1.2:.4g}"}, load=9000)
+    report = _audit(tmp_path, rows)
+    found = _has(report, "implausible_trend", "6-6", "R_e_soil")
+    assert found and {c["load_N"] for c in found[0].conditions} == {9000.0}
+
+
 # ---------------------------------------------------------------------------- the study
 @pytest.fixture(scope="module")
 def study():
