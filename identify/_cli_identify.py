@@ -118,6 +118,7 @@ def _rig(rec, key, flag_value=None, path=""):
 
 
 def _expect_unit(rec, name, si, path):
+    _col(rec, name, path)
     u = rec.units.get(name)
     if u != si:
         raise ValueError(f"{path}: column {name!r} must be in a unit of {si!r}, got "

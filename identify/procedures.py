@@ -696,7 +696,7 @@ def shear_box(runs, *, area_m2: float | None = None) -> ProcedureResult:
         Ks_std.append(jr.K_std)
     mc = mohr_coulomb_fit(sig, tmax)
     Ks, Ks_std = np.asarray(Ks), np.asarray(Ks_std)
-    w = 1.0 / np.maximum(Ks_std, 1e-300) ** 2
+    w = 1.0 / np.maximum(Ks_std, 1e-9 * np.abs(Ks) + 1e-300) ** 2
     K = float((w * Ks).sum() / w.sum())
     K_std = float(math.sqrt(1.0 / w.sum()))
     return ProcedureResult(

@@ -256,8 +256,9 @@ def first_mode(t, y, *, rotation_hz, f_min: float = 0.0, f_max: float | None = N
     f_min, f_max : float (Hz)
         Search band; default 0 to Nyquist.
     halfwidth_hz : float (Hz), optional
-        Half width of each excluded band; default ``max(3 / T, 0.05 f_r)`` (three raw
-        resolution bins, the Hann main lobe is two); bands may overlap.
+        Half width of each excluded band; default ``max(6 / T, 0.05 f_r)`` (six raw
+        resolution bins: the Hann main lobe is two, and its side lobes have fallen below
+        -50 dB at six); bands may overlap.
     n_harmonics : int
         Harmonics of each rotation frequency excluded (default 4).
     rel_height : float
@@ -282,7 +283,7 @@ def first_mode(t, y, *, rotation_hz, f_min: float = 0.0, f_max: float | None = N
     f_max = spec.freq[-1] if f_max is None else float(f_max)
     fr = np.atleast_1d(np.asarray(rotation_hz, dtype=float))
     if halfwidth_hz is None:
-        halfwidth_hz = max(3.0 * spec.df_raw, 0.05 * float(np.min(fr)))
+        halfwidth_hz = max(6.0 * spec.df_raw, 0.05 * float(np.min(fr)))
     excl = rotation_exclusions(fr, f_max, halfwidth_hz, n_harmonics)
     allowed = _mask(spec.freq, f_min, f_max, excl)
     from scipy.signal import find_peaks

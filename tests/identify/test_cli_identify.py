@@ -1,0 +1,135 @@
+"""``rigidring identify``: bare-CSV free decay, sidecar records, clear errors, nothing written
+on failure."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from rigidring.cli import main
+from rigidring.records import Record, write_record
+
+from conftest import damped_free_decay, step_release
+
+
+def _bare_csv(path, t, y, header="t_s,y"):
+    np.savetxt(path, np.column_stack([t, y]), delimiter=",", header=header, comments="")
+    return path
+
+
+def _run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_free_decay_bare_csv_json(tmp_path, capsys):
+    """A bare CSV (t_s, y in mm, no sidecar): f_d_hz, f_n_hz, zeta, delta with *_std, the
+    two-peak estimates beside them, and c, c_c for --mass-kg; values within 0.5 % / 5 %."""
+    t = np.arange(0, 1.5, 1e-3)
+    y = 12.0 * damped_free_decay(t, f_n=10.0, zeta=0.05)
+    y += 0.12 * np.random.default_rng(0).standard_normal(t.size)
+    csv = _bare_csv(tmp_path / "decay.csv", t, y)
+    code, out, err = _run(capsys, "identify", "free-decay", str(csv), "--json", "--mass-kg", "67.2")
+    assert code == 0, err
+    doc = json.loads(out)
+    for key in ("f_d_hz", "f_n_hz", "zeta", "delta"):
+        assert key in doc and key + "_std" in doc and key in doc["two_peak"]
+    assert doc["f_n_hz"] == pytest.approx(10.0, rel=5e-3)
+    assert doc["zeta"] == pytest.approx(0.05, rel=0.05)
+    assert doc["c"] == pytest.approx(2 * 67.2 * 0.05 * 2 * math.pi * 10.0, rel=0.05)
+    assert doc["log_decrement"]["zeta"] == pytest.approx(0.05, rel=0.1)
+
+
+def _record(tmp_path, kind="translational_step_release", y_col="y_m", f_col="force_N"):
+    t = np.arange(0, 1.0, 5e-4)
+    f, y = step_release(t, t_release=0.2, k=1.25e6, m=37.2, zeta=0.05, force=30e3)
+    rec = Record.from_columns(kind, {"t_s": t, f_col: f, y_col: y},
+                              condition={"load_N": 0.0, "pressure_kPa": 193.0}, rig={},
+                              source="tests", descriptions={"t_s": "time", f_col: "load",
+                                                            y_col: "response"})
+    csv, _ = write_record(tmp_path / "step.csv", rec)
+    return csv
+
+
+def test_step_release_record_and_out_file(tmp_path, capsys):
+    """A sidecar record of the k_by test: k_by within 1 %; --out writes the same JSON."""
+    csv = _record(tmp_path)
+    out_path = tmp_path / "result.json"
+    code, out, err = _run(capsys, "identify", "translational-step-release", str(csv),
+                          "--mass-kg", "37.2", "--json", "--out", str(out_path))
+    assert code == 0, err
+    doc = json.loads(out)
+    assert doc["values"]["k_by"]["value"] == pytest.approx(1.25e6, rel=0.01)
+    assert doc["values"]["k_by"]["unit"] == "N_per_m"
+    assert json.loads(out_path.read_text()) == doc
+
+
+@pytest.mark.parametrize(
+    "case, match",
+    [
+        ("empty", "empty file"),
+        ("nan", "finite"),
+        ("nonmono", "strictly increasing"),
+        ("sine", "does not decay"),
+        ("alias", "aliasing risk"),
+        ("notime", "first column must be time"),
+    ],
+)
+def test_free_decay_bad_input(tmp_path, capsys, case, match):
+    """Each unusable file exits with code 2 and a message naming the problem; the --out file
+    is not created."""
+    t = np.arange(0, 1.0, 1e-3)
+    y = damped_free_decay(t, f_n=10.0, zeta=0.05)
+    path = tmp_path / "bad.csv"
+    if case == "empty":
+        path.write_text("")
+    elif case == "nan":
+        _bare_csv(path, t, y)
+        lines = path.read_text().splitlines()
+        lines[5] = lines[5].split(",")[0] + ",nan"
+        path.write_text("\n".join(lines) + "\n")
+    elif case == "nonmono":
+        t2 = t.copy()
+        t2[10] = t2[9]
+        _bare_csv(path, t2, y)
+    elif case == "sine":
+        _bare_csv(path, t, np.cos(2 * math.pi * 10 * t))
+    elif case == "alias":
+        tt = np.arange(0, 1.0, 0.01)
+        _bare_csv(path, tt, damped_free_decay(tt, f_n=40.0, zeta=0.009))
+    elif case == "notime":
+        _bare_csv(path, t, y, header="x_m,y")
+    out_path = tmp_path / "out.json"
+    code, out, err = _run(capsys, "identify", "free-decay", str(path), "--json", "--out", str(out_path))
+    assert code == 2
+    assert match in err
+    assert not out_path.exists()
+    assert out == ""
+
+
+def test_missing_sidecar_and_wrong_units(tmp_path, capsys):
+    """Kinds other than free-decay need the sidecar (the message names the missing file);
+    a displacement column in radians for a translational test is refused; a rotation kind
+    refuses --mass-kg."""
+    t = np.arange(0, 1.0, 1e-3)
+    bare = _bare_csv(tmp_path / "nosidecar.csv", t, np.sin(t), header="t_s,y_m")
+    code, _, err = _run(capsys, "identify", "lateral-rigid", str(bare), "--mass-kg", "67.2")
+    assert code == 2 and "missing sidecar" in err and "nosidecar.json" in err
+    csv = _record(tmp_path, y_col="y_rad")
+    code, _, err = _run(capsys, "identify", "translational-step-release", str(csv), "--mass-kg", "37.2")
+    assert code == 2 and "'y' must be in a unit of 'm'" in err
+    csv = _record(tmp_path, kind="rotational_step_release", y_col="theta_rad", f_col="moment_N_m")
+    code, _, err = _run(capsys, "identify", "rotational-step-release", str(csv), "--mass-kg", "37.2")
+    assert code == 2 and "--inertia-kg-m2" in err
+
+
+def test_kind_mismatch_and_missing_mass(tmp_path, capsys):
+    csv = _record(tmp_path)
+    code, _, err = _run(capsys, "identify", "slip-sweep", str(csv))
+    assert code == 2 and "sidecar says kind" in err
+    code, _, err = _run(capsys, "identify", "translational-step-release", str(csv))
+    assert code == 2 and "--mass-kg" in err

@@ -1,0 +1,190 @@
+"""Procedures: each virtual test of the reference study, simulated with known parameters and
+identified back."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from identify import procedures as P
+from identify.signals import IdentificationError
+
+from conftest import damped_free_decay, step_release
+from test_slopes import _brush
+
+
+def _step(k, m, zeta, force, *, fs, noise=0.01, t_release=0.2, duration=1.0, seed=0):
+    t = np.arange(0, duration, 1 / fs)
+    f, y = step_release(t, t_release=t_release, k=k, m=m, zeta=zeta, force=force)
+    y = y + noise * (force / k) * np.random.default_rng(seed).standard_normal(t.size)
+    return t, f, y
+
+
+def test_translational_step_release_round_trip():
+    """k_by = 1250 kN/m (Table 6-10, 193 kPa), belt 37.2 kg, zeta = 0.05, 30 kN step, 2 kHz,
+    1 % noise: k_by within 1 % (Eq. 6-20, deflection from the released equilibrium) and
+    c_by = zeta 2 sqrt(k m) within 5 % (Eq. 6-27); no mass inconsistency."""
+    k, m, z = 1.25e6, 37.2, 0.05
+    t, f, y = _step(k, m, z, 30e3, fs=2000)
+    r = P.translational_step_release(t, f, y, mass_kg=m)
+    assert r["k_by"] == pytest.approx(k, rel=0.01)
+    assert r["c_by"] == pytest.approx(2 * z * math.sqrt(k * m), rel=0.05)
+    assert r["zeta"] == pytest.approx(z, rel=0.05)
+    assert r.settings["t_release_s"] == pytest.approx(0.2, abs=1e-3)
+    assert not r.notes
+    json.dumps(r.as_dict(), allow_nan=False)
+
+
+def test_step_release_flags_a_mass_that_contradicts_the_frequency():
+    """The study's Eq. 6-26 uses 67.2 kg for a belt that oscillates as 37.2 kg: the procedure
+    computes c with the stated mass but notes that m omega_n^2 is far from the static
+    stiffness."""
+    k, m_true = 1.25e6, 37.2
+    t, f, y = _step(k, m_true, 0.05, 30e3, fs=2000)
+    r = P.translational_step_release(t, f, y, mass_kg=67.2)
+    assert any("differ by" in n for n in r.notes)
+    assert r.details["k_from_frequency"] == pytest.approx(67.2 / m_true * k, rel=0.01)
+
+
+def test_rotational_step_release_round_trip():
+    """k_btheta = 758.13 kN m/rad, I_by = 5.586 kg m^2 (Table 6-4 and Eq. 6-14), zeta = 0.006:
+    the mode is at sqrt(k/I)/2 pi = 58.6 Hz; sampled at 5 kHz with 1 % noise, k within 1 % and
+    c_btheta = zeta 2 sqrt(k I) within 5 %."""
+    k, inertia, z = 758.13e3, 5.586, 0.006
+    t, mo, th = _step(k, inertia, z, 4.2e3, fs=5000, duration=1.5)
+    r = P.rotational_step_release(t, mo, th, inertia_kg_m2=inertia)
+    assert r["k_btheta"] == pytest.approx(k, rel=0.01)
+    assert r["c_btheta"] == pytest.approx(2 * z * math.sqrt(k * inertia), rel=0.05)
+    assert r.unit["c_btheta"] == "N_m_s_per_rad"
+
+
+def test_camber_and_lateral_rigid_round_trip():
+    """k_bgamma (Eq. 6-28..6-35) and k_l, c_l (Eq. 6-36..6-43) from the same step-release
+    machinery: stiffness within 1 %, damping within 5 %."""
+    k, inertia, z = 206.557e3, 5.586, 0.04
+    t, mo, ga = _step(k, inertia, z, 3e3, fs=4000)
+    r = P.camber_step_release(t, mo, ga, inertia_kg_m2=inertia)
+    assert r["k_bgamma"] == pytest.approx(k, rel=0.01)
+    assert r["c_bgamma"] == pytest.approx(2 * z * math.sqrt(k * inertia), rel=0.05)
+    k, m, z = 287.9e3, 67.2, 0.10
+    t, f, y = _step(k, m, z, 1.5e3, fs=1000, duration=1.5)
+    r = P.lateral_stiffness_rigid(t, f, y, mass_kg=m)
+    assert r["k_l"] == pytest.approx(k, rel=0.01)
+    assert r["c_l"] == pytest.approx(2 * z * math.sqrt(k * m), rel=0.05)
+
+
+def test_lateral_soil_series_relation_and_infeasible_case():
+    """Eq. 6-44: 1/k_l_soil = 1/k_l_tot_soil - 1/k_l. With k_l = 600 kN/m and a measured total
+    of 420 kN/m the soil spring is 1400 kN/m; with the study's 6 kN / 103 kPa numbers
+    (k_l = 228.4 kN/m below the total 326.1 kN/m) no positive soil spring exists: k_l_soil is
+    omitted and a note says so."""
+    kt, m, z = 420e3, 67.2, 0.08
+    t, f, y = _step(kt, m, z, 1.5e3, fs=1000, duration=1.5)
+    r = P.lateral_stiffness_soil(t, f, y, mass_kg=m, k_l_N_per_m=600e3)
+    assert r["k_l_tot_soil"] == pytest.approx(kt, rel=0.01)
+    assert r["k_l_soil"] == pytest.approx(1 / (1 / kt - 1 / 600e3), rel=0.03)
+    t, f, y = _step(326.087e3, m, z, 1.5e3, fs=1000, duration=1.5)
+    r = P.lateral_stiffness_soil(t, f, y, mass_kg=m, k_l_N_per_m=228.415e3)
+    assert "k_l_soil" not in r
+    assert any("infeasible" in n for n in r.notes)
+
+
+def test_step_release_refuses_records_without_release():
+    t = np.arange(0, 1, 1e-3)
+    with pytest.raises(IdentificationError, match="never released"):
+        P.translational_step_release(t, np.full(t.size, 100.0), np.zeros(t.size), mass_kg=37.2)
+    with pytest.raises(IdentificationError, match="mass_kg must be"):
+        P.translational_step_release(t, np.zeros(t.size), np.zeros(t.size), mass_kg=-1)
+
+
+def test_drum_cleat_procedure():
+    """Drum at 11.1 rad/s, radius 2.5 m, wheel 0.42 m (wheel line at 10.5 Hz): the first
+    vertical mode at 82 Hz is found within 0.5 %, not the rotation lines."""
+    t = np.arange(0, 3.0, 1e-3)
+    f_drum = 11.1 / (2 * math.pi)
+    f_wheel = 11.1 * 2.5 / (2 * math.pi * 0.42)
+    y = 6000 + 400 * np.sin(2 * math.pi * f_drum * t) + 200 * np.sin(2 * math.pi * f_wheel * t)
+    after = t >= 0.9
+    wd = 2 * math.pi * 82 * math.sqrt(1 - 0.05**2)
+    y[after] += 300 * damped_free_decay(t[after] - 0.9, f_n=82, zeta=0.05, y0=0.0, v0=wd)
+    r = P.drum_cleat_first_mode(t, y, drum_speed_rad_per_s=11.1, drum_radius_m=2.5,
+                                wheel_radius_m=0.42, f_min_hz=0.5)
+    assert r["f"] == pytest.approx(82 * math.sqrt(1 - 0.05**2), rel=5e-3)
+
+
+def test_vertical_ramp_and_soil_stiffness():
+    """k_tot from the linear range of a ramp within 1 %; k_soil is the study's secant
+    (Eq. 6-16) of a stiffening load-sinkage curve, exactly F_max / z(F_max)."""
+    z = np.linspace(0, 0.012, 300)
+    f = 422e3 * z + np.where(z > 0.006, 3e9 * (z - 0.006) ** 2, 0) + 20 * np.random.default_rng(0).standard_normal(z.size)
+    r = P.vertical_stiffness_ramp(z, f)
+    assert r["k_tot"] == pytest.approx(422e3, rel=0.01)
+    zs = np.linspace(0, 0.09, 100)
+    fs = 3000 * (zs / 0.09) ** 0.8
+    r = P.soil_vertical_stiffness(zs, fs)
+    assert r["k_soil"] == pytest.approx(3000 / 0.09, rel=1e-12)
+
+
+def test_longitudinal_slip_sweep_procedure():
+    """From v, omega and F_x of a spin-down on soil: slip by Eq. 3-5, k_k within 1 %,
+    k_cx = k_k / a (Eq. 6-19) and c_cx = k_k / v_tr."""
+    r_w, a, v_tr = 0.42, 0.2885, 6.31
+    t = np.arange(0, 3.0, 1e-3)
+    s = np.exp(-t / 0.4)
+    omega = np.full(t.size, 20.0)
+    v = r_w * omega * (1 - s)
+    fx = _brush(s, 51.3e3, 5090.0) + 10 * np.random.default_rng(4).standard_normal(t.size)
+    r = P.longitudinal_slip_sweep(v, omega, fx, radius_m=r_w, contact_half_length_m=a,
+                                  tread_speed_m_per_s=v_tr)
+    assert r["k_k"] == pytest.approx(51.3e3, rel=0.01)
+    assert r["k_cx"] == pytest.approx(r["k_k"] / a)
+    assert r["c_cx"] == pytest.approx(r["k_k"] / v_tr)
+    assert r.details["k_k_study_line"] < 0.9 * 51.3e3
+
+
+def test_cornering_sweep_procedure():
+    """Steady F_y and M_z at the study's angles 0..12 deg (one-sided, 8 values, negative F_y
+    in the rig's axes): magnitudes of the slopes at zero within 3 % for a gentle curve."""
+    alpha = np.deg2rad([0, 1, 2, 4, 6, 8, 10, 12])
+    fy = -_brush(alpha, 37.655e3, 40e3)
+    mz = 1.02e3 * alpha * (1 - alpha / 0.6)
+    r = P.cornering_sweep(alpha, fy, mz)
+    assert r["k_f"] == pytest.approx(37.655e3, rel=0.03)
+    assert r["k_M"] == pytest.approx(1.02e3, rel=0.03)
+    assert r.settings["fy_sign"] == -1
+
+
+def test_rolling_resistance_single_and_multipass():
+    """F_x rises through a start-up transient to 0.238 F_z (Table 6-17, 6 kN, 193 kPa) with
+    2 % noise: the MSER rule cuts the transient and the mean ratio is within 1 %, with a
+    standard error; three passes give three coefficients."""
+    t = np.arange(0, 4.0, 1e-3)
+    fz = 6000 + 30 * np.random.default_rng(1).standard_normal(t.size)
+    fx = 0.238 * 6000 * (1 - np.exp(-t / 0.3)) + 0.02 * 1428 * np.random.default_rng(2).standard_normal(t.size)
+    r = P.rolling_resistance(t, fx, fz)
+    assert r["rrc"] == pytest.approx(0.238, rel=0.01)
+    assert r.settings["steady_from_s"] > 0.5
+    assert 0 < r.std["rrc"] < 0.005
+    passes = [(t, fx * c, fz) for c in (1.0, 0.9, 0.8)]
+    m = P.rolling_resistance_multipass(passes)
+    assert m["rrc_pass3"] == pytest.approx(0.8 * 0.238, rel=0.01)
+
+
+def test_pressure_sinkage_and_shear_box_procedures():
+    """Bekker from two plates, and c, phi, K from six shear-box curves (Eq. 4-1, 4-3)."""
+    kc, kphi, n = 102e3, 5301e3, 0.793
+    z = np.linspace(0.002, 0.05, 25)
+    plates = [(b, z, (kc / b + kphi) * z**n) for b in (0.05, 0.15)]
+    r = P.pressure_sinkage(plates)
+    assert r["n"] == pytest.approx(n, rel=1e-6)
+    assert r["k_c"] == pytest.approx(kc, rel=1e-4)
+    c, phi, K = 4e3, math.radians(30.5), 0.02
+    j = np.linspace(0, 0.12, 60)
+    runs = [(s, j, (c + s * math.tan(phi)) * (1 - np.exp(-j / K))) for s in np.linspace(0, 200e3, 6)[1:]]
+    r = P.shear_box(runs)
+    assert r["c"] == pytest.approx(c, rel=0.01)
+    assert r["phi"] == pytest.approx(phi, rel=0.01)
+    assert r["K"] == pytest.approx(K, rel=0.01)
