@@ -53,8 +53,8 @@ from rigidring.contact import (aligning_moment, rolling_resistance_moment,
                                tread_deflection_rate, vertical_contact_force)
 
 # ---- integer wheel data wi[w, :]
-WI_BELT, WI_RIM, WI_MOTOR, WI_TYPE, WI_DRIVEN, WI_AXLE = range(6)
-N_WI = 6
+WI_BELT, WI_RIM, WI_MOTOR, WI_TYPE, WI_DRIVEN, WI_AXLE, WI_SERVO = range(7)
+N_WI = 7
 # ---- float wheel data wc[w, :]
 WC_R, WC_WIDTH, WC_RRC, WC_MU = range(4)
 N_WC = 4
@@ -65,8 +65,8 @@ S_U, S_V, S_FZ, S_Z = range(4)
 N_WS = 4
 # ---- wheel outputs wo[w, :]
 (O_FX, O_FY, O_FZ, O_MZ, O_MRR, O_H, O_KAPPA, O_ALPHA, O_DEFL, O_SINK, O_PX, O_PY, O_PZ,
- O_RE, O_FLIM, O_SPIN, O_VX, O_VY, O_TORQUE, O_LC) = range(20)
-N_WO = 20
+ O_RE, O_FLIM, O_SPIN, O_VX, O_VY, O_TORQUE, O_LC, O_FMC) = range(21)
+N_WO = 21
 # ---- terrain parameters tp[:]
 (P_KIND, P_H0, P_N, P_KC, P_KPHI, P_C, P_TANPHI, P_K, P_KU, P_WRITE, P_GX0, P_GY0, P_GDX,
  P_PX0, P_PDX) = range(15)
@@ -374,7 +374,8 @@ def tire_forces(xpos, xipos, xmat, cvel, subtree_com, xfrc, ctrl, wi, wc, tab_lo
             if tp[P_WRITE] > 0.0 and Fz > 0.0:
                 # rut memory: the soil under the tread is left at the tire's depth
                 gdx = tp[P_GDX]
-                nlat = int(width / gdx) + 1
+                # spacing <= one cell, so every cell under the tread is reached
+                nlat = int(math.ceil(width / gdx)) + 1
                 gnx, gny = grid.shape
                 for li in range(nlat):
                     yo = -0.5 * width + width * li / max(nlat - 1, 1)
@@ -454,7 +455,8 @@ def tire_forces(xpos, xipos, xmat, cvel, subtree_com, xfrc, ctrl, wi, wc, tab_lo
         ws[w, S_U] = u
         ws[w, S_V] = v
         ws[w, S_FZ] = Fz
-        # ---- force on the belt at the contact point (lever R_e below the centre along n)
+        # ---- force on the belt: tread forces at the contact point (lever R_e below the
+        # centre along n); the soil pressure resultant (W, H) is radial, through the centre
         Fxt = Fx - H
         fx = Fxt * ex + Fy * lx + Fz * nx
         fy = Fxt * ey + Fy * ly + Fz * ny
@@ -462,9 +464,9 @@ def tire_forces(xpos, xipos, xmat, cvel, subtree_com, xfrc, ctrl, wi, wc, tab_lo
         qx = -R_e * nx
         qy = -R_e * ny
         qz = -R_e * nz
-        gx = Fxt * ex + Fy * lx
-        gy = Fxt * ey + Fy * ly
-        gz = Fxt * ez + Fy * lz
+        gx = Fx * ex + Fy * lx
+        gy = Fx * ey + Fy * ly
+        gz = Fx * ez + Fy * lz
         xfrc[b, 0] = fx
         xfrc[b, 1] = fy
         xfrc[b, 2] = fz
@@ -472,19 +474,17 @@ def tire_forces(xpos, xipos, xmat, cvel, subtree_com, xfrc, ctrl, wi, wc, tab_lo
         xfrc[b, 4] = qz * gx - qx * gz + Mz * ny + Mrr * ay
         xfrc[b, 5] = qx * gy - qy * gx + Mz * nz + Mrr * az
         # ---- drive torque on the rim
+        # torque mode: open differentials, equal torque per driven wheel; speed mode: the
+        # (implicitly integrated) velocity servo holds omega = v_drive / R_e
         T = 0.0
+        om_t = 0.0
         if wi[w, WI_DRIVEN] > 0:
             if int(vc[C_MODE]) == MODE_TORQUE:
                 T = vc[C_DRIVE] / vi[V_NDRIVEN]
             else:
-                rb = wi[w, WI_RIM]
-                rim_spin = cvel[rb, 0] * ax + cvel[rb, 1] * ay + cvel[rb, 2] * az
-                T = vc[C_GAIN] * (vc[C_DRIVE] / R_e - rim_spin)
-                if T > vc[C_TMAX]:
-                    T = vc[C_TMAX]
-                elif T < -vc[C_TMAX]:
-                    T = -vc[C_TMAX]
+                om_t = vc[C_DRIVE] / R_e
         ctrl[wi[w, WI_MOTOR]] = T
+        ctrl[wi[w, WI_SERVO]] = om_t
         wo[w, O_FX] = Fx
         wo[w, O_FY] = Fy
         wo[w, O_FZ] = Fz
@@ -505,6 +505,7 @@ def tire_forces(xpos, xipos, xmat, cvel, subtree_com, xfrc, ctrl, wi, wc, tab_lo
         wo[w, O_VY] = v_y
         wo[w, O_TORQUE] = T
         wo[w, O_LC] = lc
+        wo[w, O_FMC] = width * lc * tp[P_C] + Fz * tp[P_TANPHI] if kind == SOIL else flim
     # ---- drawbar: horizontal pull backwards along the chassis heading, at the hitch
     F = vc[C_DRAWBAR]
     hxw = xmat[ch, 0]

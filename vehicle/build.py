@@ -263,6 +263,9 @@ def tractor_xml(p: TractorParams | None = None, *, plain_contacts: bool = False,
     </fixed>""" for n, ax, _ in WHEELS for tp in [(pf if ax == 0 else pr)])
     motors = "\n".join(f'    <motor name="drive_{n}" joint="spin_rim_{n}" gear="1"/>'
                        for n, _, _ in WHEELS)
+    # wheel-speed servos (locked driveline); their gain is set at run time (0 = off)
+    motors += "\n" + "\n".join(f'    <velocity name="servo_{n}" joint="spin_rim_{n}" kv="1"/>'
+                               for n, _, _ in WHEELS)
     steer = "\n".join(
         f'    <position name="steer_{n}" joint="steer_{n}" kp="{_f(p.steer_kp_N_m_per_rad)}" '
         f'ctrlrange="{_v(-math.radians(sl), math.radians(sl))}" ctrllimited="true"/>'

@@ -21,7 +21,8 @@ __all__ = ["TractorSim", "WHEEL_NAMES", "OUTPUT_NAMES"]
 WHEEL_NAMES = tuple(n for n, _, _ in WHEELS)
 OUTPUT_NAMES = ("Fx_N", "Fy_N", "Fz_N", "Mz_N_m", "Mrr_N_m", "H_N", "kappa_1", "alpha_rad",
                 "deflection_m", "sinkage_m", "px_m", "py_m", "pz_m", "R_e_m", "F_limit_N",
-                "spin_rad_per_s", "vx_m_per_s", "vy_m_per_s", "torque_N_m", "contact_length_m")
+                "spin_rad_per_s", "vx_m_per_s", "vy_m_per_s", "torque_N_m", "contact_length_m",
+                "F_mohr_coulomb_N")
 
 
 class TractorSim:
@@ -76,6 +77,7 @@ class TractorSim:
             self.wi[w, K.WI_BELT] = m.body(f"belt_{n}").id
             self.wi[w, K.WI_RIM] = m.body(f"rim_{n}").id
             self.wi[w, K.WI_MOTOR] = m.actuator(f"drive_{n}").id
+            self.wi[w, K.WI_SERVO] = m.actuator(f"servo_{n}").id
             self.wi[w, K.WI_TYPE] = ax
             self.wi[w, K.WI_DRIVEN] = 1 if (ax == 1 or self.params.drive == "4WD") else 0
             self.wi[w, K.WI_AXLE] = ax
@@ -98,6 +100,8 @@ class TractorSim:
         self.vc[K.C_TMAX] = 2.0e4
         self.vc[K.C_HX], self.vc[K.C_HY], self.vc[K.C_HZ] = m.site_pos[hitch.id]
         self._step1, self._step2 = K.mujoco_step_addresses()
+        self._rim_dof = np.array([m.joint(f"spin_rim_{n}").dofadr[0] for n, _, _ in WHEELS])
+        self._servo_gain(0.0)
         self._refresh_terrain()
         self.place(x0_m)
 
@@ -148,19 +152,36 @@ class TractorSim:
         """Single-track (bicycle) steering angle (rad, + left); the kernel applies Ackermann."""
         self.vc[K.C_STEER] = angle_rad
 
+    def _servo_gain(self, kv: float) -> None:
+        for w in range(len(WHEELS)):
+            a = self.wi[w, K.WI_SERVO]
+            g = kv if self.wi[w, K.WI_DRIVEN] else 0.0
+            self.model.actuator_gainprm[a, 0] = g
+            self.model.actuator_biasprm[a, 2] = -g
+
     def set_drive_torque(self, torque_N_m: float) -> None:
         """Total drive torque (N m), split equally over the driven wheels (open differentials)."""
+        if self.vc[K.C_MODE] != K.MODE_TORQUE:
+            self._servo_gain(0.0)
         self.vc[K.C_MODE] = K.MODE_TORQUE
         self.vc[K.C_DRIVE] = torque_N_m
 
-    def set_wheel_speed(self, rim_speed_m_per_s: float, gain_N_m_s: float = 2000.0,
-                        torque_max_N_m: float = 2.0e4) -> None:
-        """Servo every driven wheel to the circumferential speed ``omega R_e`` (m/s) with a
-        proportional gain (N m per rad/s) and a torque limit (N m): a locked driveline."""
+    def set_wheel_speed(self, rim_speed_m_per_s: float, gain_N_m_s: float = 2.0e5) -> None:
+        """Servo every driven wheel to the circumferential speed ``omega R_e = rim_speed`` (m/s)
+        with a velocity actuator of gain ``gain`` (N m per rad/s, integrated implicitly): a
+        locked driveline (4WD: front and rear at the same circumferential speed)."""
         self.vc[K.C_MODE] = K.MODE_SPEED
         self.vc[K.C_DRIVE] = rim_speed_m_per_s
-        self.vc[K.C_GAIN] = gain_N_m_s
-        self.vc[K.C_TMAX] = torque_max_N_m
+        self._servo_gain(gain_N_m_s)
+
+    def wheel_torques(self) -> np.ndarray:
+        """Drive torque on each rim (N m) of the last step (motor plus speed servo)."""
+        f = self.data.actuator_force
+        return f[self.wi[:, K.WI_MOTOR]] + f[self.wi[:, K.WI_SERVO]]
+
+    def rim_speeds(self) -> np.ndarray:
+        """Spin rate of each rim relative to its hub (rad/s): the driveline speed."""
+        return self.data.qvel[self._rim_dof]
 
     def set_drawbar(self, force_N: float) -> None:
         """Horizontal drawbar pull (N) at the hitch, backwards along the chassis heading."""
@@ -231,8 +252,9 @@ class TractorSim:
         m, d = self.model, self.data
         ch = self.vi[K.V_CHASSIS]
         W = m.body_subtreemass[ch] * 9.81
-        xc = d.subtree_com[ch, 0]
-        xf = d.xpos[m.body("belt_fl").id, 0]
-        xr = d.xpos[m.body("belt_rl").id, 0]
+        h = d.xmat[ch].reshape(3, 3)[:, 0]  # chassis heading
+        xc = d.subtree_com[ch] @ h
+        xf = 0.5 * (d.xpos[m.body("belt_fl").id] + d.xpos[m.body("belt_fr").id]) @ h
+        xr = 0.5 * (d.xpos[m.body("belt_rl").id] + d.xpos[m.body("belt_rr").id]) @ h
         Ff = W * (xc - xr) / (xf - xr)
         return float(Ff), float(W - Ff)

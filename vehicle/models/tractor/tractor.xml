@@ -131,6 +131,10 @@
     <motor name="drive_fr" joint="spin_rim_fr" gear="1"/>
     <motor name="drive_rl" joint="spin_rim_rl" gear="1"/>
     <motor name="drive_rr" joint="spin_rim_rr" gear="1"/>
+    <velocity name="servo_fl" joint="spin_rim_fl" kv="1"/>
+    <velocity name="servo_fr" joint="spin_rim_fr" kv="1"/>
+    <velocity name="servo_rl" joint="spin_rim_rl" kv="1"/>
+    <velocity name="servo_rr" joint="spin_rim_rr" kv="1"/>
     <position name="steer_fl" joint="steer_fl" kp="20000.0" ctrlrange="-0.7853981633974483 0.7853981633974483" ctrllimited="true"/>
     <position name="steer_fr" joint="steer_fr" kp="20000.0" ctrlrange="-0.7853981633974483 0.7853981633974483" ctrllimited="true"/>
   </actuator>
