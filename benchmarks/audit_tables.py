@@ -14,7 +14,7 @@ def main() -> dict:
     t2 = time.perf_counter()
     audit_tables()
     t_repeat = time.perf_counter() - t2
-    d = report.to_dict() if hasattr(report, "to_dict") else dict(report)
+    d = report.to_dict()
     return {
         "import_s": t_import,
         "audit_first_s": t_first,
