@@ -517,6 +517,40 @@ def _check_oscillation(t, y, f_hz: float):
     return spp
 
 
+def _envelope_fit(tt, e, sgn, o0, d0, a0, s0, fit_drift):
+    """Least squares of extrema values on ``o + d t + sgn A exp(-sigma t)``.
+
+    Returns (o, d, ln A, sigma, var sigma)."""
+    from scipy.optimize import least_squares
+
+    def unpack(p):
+        return (p[0], p[1], p[2], p[3]) if fit_drift else (p[0], 0.0, p[1], p[2])
+
+    def fun(p):
+        o, d, a, s = unpack(p)
+        return o + d * tt + sgn * a * np.exp(-s * tt) - e
+
+    def jac(p):
+        o, d, a, s = unpack(p)
+        ex = np.exp(-s * tt)
+        cols = [np.ones_like(tt)] + ([tt] if fit_drift else []) + [sgn * ex, -tt * sgn * a * ex]
+        return np.column_stack(cols)
+
+    p0 = np.array([o0, d0, a0, s0] if fit_drift else [o0, a0, s0])
+    sol = least_squares(fun, p0, jac=jac, method="lm", x_scale="jac")
+    o, d, a, s = unpack(sol.x)
+    r = fun(sol.x)
+    J = jac(sol.x)
+    dof = max(tt.size - sol.x.size, 1)
+    try:
+        cov = np.linalg.inv(J.T @ J) * float(r @ r) / dof
+    except np.linalg.LinAlgError:
+        raise IdentificationError("envelope fit is singular: too few extrema") from None
+    if not (a > 0 and np.isfinite(cov[-1, -1])):
+        raise IdentificationError("envelope fit failed: no decaying oscillation")
+    return float(o), float(d), math.log(a), float(s), float(cov[-1, -1])
+
+
 def log_decrement(
     t,
     y,
@@ -534,9 +568,13 @@ def log_decrement(
     decay about ``o``), and a weighted line ``o(t) = o_0 + d t`` through them (drift);
     (3) amplitudes ``a_k = |e_k - o(t_k)|`` above ``snr_floor`` times the noise and
     ``amplitude_floor`` times the largest; (4) weighted regression
-    ``ln a_k = ln A - sigma t_k`` (weights ``a_k^2``, since ``var ln a = s^2 / a^2``) and
+    ``ln a_k = ln A - sigma t_k`` (weights ``a_k^2``, since ``var ln a = s^2 / a^2``), refined,
+    with 6 or more extrema, by a least-squares envelope fit of the extrema values
+    ``e_k = o + d t_k + s_k A e^{-sigma t_k}`` (``s_k = +-1``; equal noise on every
+    extremum, and the offset's uncertainty is carried into that of ``sigma``); and
     ``t_k = t_0 + k tau_d / 2`` (extrema of a damped sinusoid are exactly half a damped period
-    apart). Standard errors come from the residual scatter of each regression.
+    apart, timing errors scale as ``1 / a_k``). Standard errors come from the residual scatter
+    of each regression.
 
     Parameters
     ----------
@@ -619,6 +657,15 @@ def log_decrement(
     lnA, slope, cov_a, _ = _wls_line(tk - t[0], np.log(ak), ak**2)
     sigma = -slope
     sigma_var = cov_a[1, 1]
+    if n >= 6 and sigma > 0:
+        # envelope fit on the extrema themselves, e_k = o + d t_k + s_k A exp(-sigma t_k):
+        # the vertex noise is the same for every extremum, so this unweighted fit has the
+        # right error model, and the offset's uncertainty enters that of sigma
+        o0, drift, lnA, sigma, sigma_var = _envelope_fit(
+            tk - t[0], e[usable], ext.sign[usable], o0, drift, math.exp(lnA), sigma,
+            fit_drift=tr.sum() >= 4)
+        amp = np.abs(e - (o0 + drift * (te - t[0])))
+        ak = amp[usable]
     if not (sigma > 2 * math.sqrt(sigma_var)) or sigma <= 0:
         raise IdentificationError(
             f"the signal does not decay: envelope decay rate {sigma:.4g} 1/s with standard "
