@@ -133,3 +133,57 @@ def test_kind_mismatch_and_missing_mass(tmp_path, capsys):
     assert code == 2 and "sidecar says kind" in err
     code, _, err = _run(capsys, "identify", "translational-step-release", str(csv))
     assert code == 2 and "--mass-kg" in err
+
+
+def _write(tmp_path, name, kind, cols, rig=None):
+    rec = Record.from_columns(kind, cols, condition={"load_N": 6000.0, "pressure_kPa": 193.0},
+                              rig=rig or {}, source="tests",
+                              descriptions={k: k for k in cols})
+    return write_record(tmp_path / f"{name}.csv", rec)[0]
+
+
+def test_soil_and_sweep_kinds_through_the_cli(tmp_path, capsys):
+    """pressure-sinkage (plate size per row, two sizes), shear-box (long form grouped by
+    sigma), slip-sweep (v, omega, fx with rig radius) and rolling-resistance records give
+    their parameters, in SI, with the Bekker moduli separated."""
+    kc, kphi, n = 102e3, 5301e3, 0.793
+    z = np.tile(np.linspace(0.002, 0.05, 20), 2)
+    b = np.repeat([0.05, 0.15], 20)
+    p = (kc / b + kphi) * z**n
+    csv = _write(tmp_path, "ps", "pressure_sinkage",
+                 {"t_s": np.arange(z.size, dtype=float), "z_m": z, "p_Pa": p, "b_m": b})
+    code, out, err = _run(capsys, "identify", "pressure-sinkage", str(csv), "--json")
+    assert code == 0, err
+    assert json.loads(out)["values"]["k_c"]["value"] == pytest.approx(kc, rel=1e-3)
+
+    j = np.linspace(0, 0.1, 40)
+    sig = np.repeat([50e3, 100e3, 150e3, 200e3], j.size)
+    jj = np.tile(j, 4)
+    tau = (4e3 + sig * math.tan(math.radians(30.5))) * (1 - np.exp(-jj / 0.02))
+    csv = _write(tmp_path, "sb", "shear_box", {"t_s": np.arange(jj.size, dtype=float),
+                                               "sigma_Pa": sig, "j_m": jj, "tau_Pa": tau})
+    code, out, err = _run(capsys, "identify", "shear-box", str(csv), "--json")
+    assert code == 0, err
+    vals = json.loads(out)["values"]
+    assert vals["phi"]["value"] == pytest.approx(math.radians(30.5), rel=0.01)
+    assert vals["K"]["value"] == pytest.approx(0.02, rel=0.01)
+
+    t = np.arange(0, 3.0, 1e-3)
+    s = np.exp(-t / 0.4)
+    omega = np.full(t.size, 20.0)
+    c_k = 51.3e3
+    fx = c_k * s * np.clip(1 - c_k * s / (3 * 5090) + (c_k * s / (3 * 5090)) ** 2 / 3, 0, None)
+    fx = np.where(c_k * s / (3 * 5090) < 1, fx, 5090.0)
+    csv = _write(tmp_path, "ss", "slip_sweep",
+                 {"t_s": t, "v_m_per_s": 0.42 * omega * (1 - s), "omega_rad_per_s": omega,
+                  "fx_N": fx}, rig={"radius_m": 0.42})
+    code, out, err = _run(capsys, "identify", "slip-sweep", str(csv), "--json")
+    assert code == 0, err
+    assert json.loads(out)["values"]["k_k"]["value"] == pytest.approx(c_k, rel=0.01)
+
+    fz = np.full(t.size, 6000.0)
+    csv = _write(tmp_path, "rr", "rolling_resistance",
+                 {"t_s": t, "fx_N": -0.238 * fz * (1 - np.exp(-t / 0.2)), "fz_N": fz})
+    code, out, err = _run(capsys, "identify", "rolling-resistance", str(csv))
+    assert code == 0, err
+    assert "rrc = 0.23" in out

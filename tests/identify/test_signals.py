@@ -168,3 +168,18 @@ def test_refuses_bad_input(case, match):
         y = np.exp(-3 * t)
     with pytest.raises(IdentificationError, match=match):
         free_decay(t, y)
+
+
+@pytest.mark.slow
+def test_fit_coverage_100hz_heavier_noise():
+    """Slow statistics: 200 seeds at 100 Hz with 5 % noise (9.3 Hz, zeta = 0.05, 2 s): the
+    2-sigma band of the fit covers f_d and zeta in >= 90 % of seeds, and the median errors
+    stay within 0.5 % and 5 % (single seeds can exceed the zeta tolerance at this noise: the
+    information in 2 s of a decaying 9.3 Hz mode is limited)."""
+    f_n, zeta = 9.3, 0.05
+    f_d = f_n * math.sqrt(1 - zeta**2)
+    fit = [s.fit for s in _trials(100, f_n, zeta, 0.05, seeds=200, duration=2.0)]
+    assert np.mean([abs(r.f_d - f_d) < 2 * r.f_d_std for r in fit]) >= 0.9
+    assert np.mean([abs(r.zeta - zeta) < 2 * r.zeta_std for r in fit]) >= 0.9
+    assert np.median([abs(r.f_d / f_d - 1) for r in fit]) < 0.005
+    assert np.median([abs(r.zeta / zeta - 1) for r in fit]) < 0.05
