@@ -1,0 +1,108 @@
+"""Parametric tire mesh and the HLFS preset: validity, conformity, lug pattern, cards."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
+
+from fe_backend.tire.materials import hlfs_material_cards
+from fe_backend.tire.mesh import PRESETS, TireGeometry, build_tire_mesh
+from fe_backend.tire.model import hlfs_sidewall_damping, hlfs_tire
+
+
+@pytest.fixture(scope="module")
+def coarse():
+    return build_tire_mesh(TireGeometry.hlfs(), "coarse")
+
+
+def test_hlfs_geometry_comes_from_the_reference_description():
+    g = TireGeometry.hlfs()
+    assert (g.section_width_m, g.outer_diameter_m, g.rim_diameter_m) == (0.220, 0.840, 0.406)
+    assert (g.lug_count, g.lug_length_m, g.lug_width_m, g.lug_depth_m, g.lug_angle_deg) == (
+        42, 0.139, 0.025, 0.030, 34)
+
+
+def test_mesh_is_valid_and_has_the_tire_dimensions(coarse):
+    """Every hexahedron has positive volume; the outer diameter is 840 mm; the beads sit on the
+    rim diameter (406 mm) at the rim width; every part id of a tire is present."""
+    from fe_backend.tire.elements import HexSet
+    from fe_backend.tire.materials import MooneyRivlin
+
+    hexes = HexSet(coarse.X, coarse.hex_conn, [MooneyRivlin(1e5, 1e5, 0.45, 1000.0)])
+    assert hexes.vol0.min() > 0
+    assert coarse.info["overall_diameter_m"] == pytest.approx(0.840, rel=1e-9)
+    rb = np.hypot(coarse.X[coarse.bead_nodes, 0], coarse.X[coarse.bead_nodes, 2])
+    assert np.abs(rb - 0.203).max() < 0.01
+    assert set(np.unique(coarse.hex_part)) == {1, 2, 3, 4, 5}
+    assert set(np.unique(coarse.tri_part)) == {6, 7}
+
+
+def test_carcass_is_a_closed_band_open_only_at_the_beads(coarse):
+    """Each carcass edge is shared by exactly two triangles except the bead rings, and the
+    triangles are consistently oriented (each interior edge appears once in each direction):
+    the cavity is closed by the rim alone and the pressure acts outwards everywhere."""
+    t = coarse.tri_conn
+    edges = np.concatenate([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]])
+    key = np.sort(edges, axis=1)
+    uniq, counts = np.unique(key, axis=0, return_counts=True)
+    single = uniq[counts == 1]
+    assert np.all(np.isin(single, coarse.bead_nodes))
+    assert set(np.unique(counts)) == {1, 2}
+    directed = {tuple(e) for e in edges}
+    assert all((b, a) in directed for a, b in uniq[counts == 2])
+
+
+def test_lug_pattern_has_42_separate_lugs_of_the_given_footprint(coarse):
+    """Two rows of 21 lugs: the lug hexahedra form 42 connected groups when connected through
+    lug-only nodes, and the meshed footprint is within 15 % of 42 x 139 mm x 25 mm (the
+    staircase of cells and the shoulder clip it)."""
+    lug = coarse.hex_conn[coarse.hex_part == 1]
+    base = np.unique(coarse.hex_conn[coarse.hex_part != 1])
+    top = np.setdiff1d(np.unique(lug), base)  # nodes owned by lugs only
+    # graph over lug elements: connected when they share a lug-only node
+    rows, cols = [], []
+    owner = {}
+    for e, nodes in enumerate(lug):
+        for n in nodes:
+            if n in owner:
+                rows.append(e)
+                cols.append(owner[n])
+            else:
+                owner[n] = e
+    assert len(top) > 0
+    g = coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(len(lug), len(lug)))
+    n_groups, _ = connected_components(g, directed=False)
+    assert n_groups == 42
+    assert coarse.info["lug_area_meshed_m2"] == pytest.approx(42 * 0.139 * 0.025, rel=0.15)
+
+
+def test_presets_refine_monotonically():
+    sizes = [PRESETS[p] for p in ("coarse", "standard", "fine")]
+    assert all(a.n_theta < b.n_theta and a.n_section < b.n_section
+               for a, b in zip(sizes, sizes[1:]))
+
+
+def test_bad_geometry_names_the_field():
+    with pytest.raises(ValueError, match="lug_width_m"):
+        TireGeometry.hlfs(lug_width_m=-0.01)
+    with pytest.raises(ValueError, match="unknown mesh preset"):
+        build_tire_mesh(TireGeometry.hlfs(), "huge")
+
+
+def test_hlfs_cards_are_read_in_si_and_assembled():
+    """Table 3-1: tread C10 0.67 MPa, C01 2.46 MPa -> small-strain shear modulus
+    2 (C10 + C01) = 6.26 MPa; Table 3-2 sidewall cords 800 MPa at 0 and 90 deg; Table 3-5
+    alpha = 51.5 1/s at 193 kPa. The coarse HLFS model holds every part and a rim of 30 kg."""
+    cards = hlfs_material_cards()
+    assert cards[1]["C10_Pa"] == pytest.approx(0.67e6)
+    assert cards[6]["layer2_angle_deg"] == 90.0
+    tire = hlfs_tire("coarse")
+    assert tire.rubber[1].shear_modulus_Pa == pytest.approx(6.26e6)
+    assert hlfs_sidewall_damping(193e3) == 51.5
+    assert tire.rim_mass_kg == 30.0
+    # the carcass card gives a 0/90 laminate: A11 = A22 (cords both ways), no shear coupling
+    A = tire.laminates[6].membrane_stiffness()
+    assert A[0, 0] == pytest.approx(A[1, 1]) and abs(A[0, 2]) < 1e-9 * A[0, 0]
+    assert 15.0 < tire.tire_mass_kg() < 45.0
