@@ -70,6 +70,9 @@ def register(sub) -> None:
                         "column)")
     p.add_argument("--drift", action="store_true",
                    help="free-decay: also fit a linear drift of the equilibrium")
+    p.add_argument("--baseline", type=float, default=0.0,
+                   help="free-decay: equilibrium (unit of y) from which the two-peak method "
+                        "reads its amplitudes; default 0, as the reference study")
     p.add_argument("--drum-speed-rad-per-s", type=float, default=None,
                    help="drum-cleat: drum speed (rad/s); default: rig drum_speed_rad_per_s")
     p.add_argument("--k-l-N-per-m", type=float, default=None, dest="k_l",
@@ -147,7 +150,7 @@ def _identify(args):
             raise ValueError(f"{path}: {len(others)} response columns {others}; choose one "
                              "with --column")
         m = _mass(args, rec, None)
-        summ = free_decay(t, rec.columns[name], drift=args.drift)
+        summ = free_decay(t, rec.columns[name], drift=args.drift, baseline=args.baseline)
         out = summ.as_dict(m)
         out.update({"kind": kind, "record": str(path), "column": name,
                     "column_unit": rec.units.get(name) or None})

@@ -582,9 +582,9 @@ def rolling_resistance(t_s, fx_N, fz_N) -> ProcedureResult:
     (Eq. 6-55).
 
     The steady part is found by the MSER rule on ``F_x / F_z`` (:func:`steady_mean`); the
-    ratio of the steady means of ``F_x`` and ``F_z`` is reported, its standard error from batch
-    means. ``F_x`` resisting the motion may be negative in the rig's axes: the magnitude is
-    reported.
+    ratio of the magnitudes of the steady means of ``F_x`` and ``F_z`` is reported, its
+    standard error from batch means. ``F_x`` resisting the motion may be negative in the rig's
+    axes: the magnitude is reported.
 
     Parameters
     ----------
@@ -598,11 +598,13 @@ def rolling_resistance(t_s, fx_N, fz_N) -> ProcedureResult:
     _, fz = check_series(t, fz_N, name="fz_N", min_samples=20)
     if np.any(fz == 0):
         raise IdentificationError("fz_N is zero at some sample: F_x / F_z undefined")
-    ratio = np.abs(fx) / np.abs(fz)
+    # signed ratio for the truncation (|F_x| of a noisy small force would be biased upward)
+    ratio = fx / fz
     _, _, t0 = steady_mean(t, ratio, name="rrc")
     sel = t >= t0
-    mx, sx, _ = _batch_stats(np.abs(fx[sel]))
-    mz, sz, _ = _batch_stats(np.abs(fz[sel]))
+    mx, sx, _ = _batch_stats(fx[sel])
+    mz, sz, _ = _batch_stats(fz[sel])
+    mx, mz = abs(mx), abs(mz)
     rrc = mx / mz
     se = rrc * math.hypot(sx / mx if mx else 0.0, sz / mz)
     return ProcedureResult(

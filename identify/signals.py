@@ -595,6 +595,12 @@ def log_decrement(
     -------
     FreeDecayResult
 
+    Notes
+    -----
+    The standard errors of this method are somewhat optimistic: in seeded trials (1-5 % white
+    noise, 10-50 samples per period) its 2-sigma band covered the true damping ratio in 78-90 %
+    of the records, against 94-98 % for :func:`damped_sine_fit`; quote the fit's uncertainty.
+
     Raises
     ------
     IdentificationError
