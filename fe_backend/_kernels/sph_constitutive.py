@@ -124,7 +124,7 @@ def update_stress(n_real, sigma, grad_v, dt, bulk, shear, alpha_phi, alpha_psi, 
         r12 = -w01 * s02 + w12 * s22 - s01 * w02 - s11 * w12
         tr = e00 + e11 + e22
         lam = bulk * tr - 2.0 * shear * tr / 3.0
-        t = np.empty(6)
+        t = sigma[i]
         t[0] = s00 + dt * (r00 + 2.0 * shear * e00 + lam)
         t[1] = s11 + dt * (r11 + 2.0 * shear * e11 + lam)
         t[2] = s22 + dt * (r22 + 2.0 * shear * e22 + lam)
@@ -135,8 +135,6 @@ def update_stress(n_real, sigma, grad_v, dt, bulk, shear, alpha_phi, alpha_psi, 
         if plastic != 0:
             if dp_return(t, bulk, shear, alpha_phi, alpha_psi, k_c) != 0.0:
                 yielded[i] = 1
-        for k in range(6):
-            sigma[i, k] = t[k]
 
 
 @njit_serial
@@ -191,10 +189,11 @@ def eig_sym3(a00, a11, a22, a01, a02, a12):
 
 
 @njit_parallel
-def artificial_stress(n, sigma, rho, eps, rstress):
+def artificial_stress(n, sigma, rho, eps, rstress, has_r):
     """Monaghan (2000) artificial stress R (n, 6) (Pa m^6/kg^2) from ``sigma`` (n, 6) Pa and
     ``rho`` (n,) kg/m^3: in principal axes R'_k = -eps sigma'_k / rho^2 where sigma'_k > 0,
-    else 0, rotated back. A Gershgorin test skips the eigen-solve of compressive states."""
+    else 0, rotated back; ``has_r`` (n,) int8 is 1 where R is not zero. A Gershgorin test
+    skips the eigen-solve of compressive states."""
     for i in prange(n):
         s0 = sigma[i, 0]
         s1 = sigma[i, 1]
@@ -208,13 +207,16 @@ def artificial_stress(n, sigma, rho, eps, rstress):
         if b0 <= 0.0 and b1 <= 0.0 and b2 <= 0.0:
             for k in range(6):
                 rstress[i, k] = 0.0
+            has_r[i] = 0
             continue
         lam, q = eig_sym3(s0, s1, s2, s3, s4, s5)
         c = -eps / (rho[i] * rho[i])
         rp = np.zeros(3)
+        has_r[i] = 0
         for k in range(3):
             if lam[k] > 0.0:
                 rp[k] = c * lam[k]
+                has_r[i] = 1
         rstress[i, 0] = q[0, 0] * q[0, 0] * rp[0] + q[0, 1] * q[0, 1] * rp[1] + q[0, 2] * q[0, 2] * rp[2]
         rstress[i, 1] = q[1, 0] * q[1, 0] * rp[0] + q[1, 1] * q[1, 1] * rp[1] + q[1, 2] * q[1, 2] * rp[2]
         rstress[i, 2] = q[2, 0] * q[2, 0] * rp[0] + q[2, 1] * q[2, 1] * rp[1] + q[2, 2] * q[2, 2] * rp[2]

@@ -19,7 +19,10 @@ are also summed separately in ``a_wall``.
 The two loops are separate so that the stress is advanced with the velocity gradient of the
 *new* velocity (symplectic Euler: v^{n+1} from sigma^n, then sigma^{n+1} from grad v^{n+1}); a
 single loop would be forward Euler for the (v, sigma) wave system, which is unconditionally
-unstable without heavy artificial viscosity.
+unstable without heavy artificial viscosity. The force loop stores, for each destination,
+the sources inside the support and their kernel gradients (``pair_j``, ``pair_gw``, in the
+rows of the neighbour list, ``pair_n`` of them), so the second loop, at the same positions,
+visits only those pairs and evaluates no kernel.
 
 References
 ----------
@@ -36,115 +39,141 @@ from __future__ import annotations
 
 import math
 
-from rigidring._jit import njit_parallel, prange
+from rigidring._jit import njit_parallel, njit_serial, prange
 
-from .sph_kernel import wendland_f, wendland_w
+from .sph_kernel import wendland_norm
 
-__all__ = ["pair_forces", "pair_velocity_gradient"]
+__all__ = ["pair_forces", "pair_velocity_gradient", "particle_factors"]
 
 
 @njit_parallel
-def pair_forces(n_real, x, v, m, rho, sigma, rstress, start, nbr, h, c0, alpha, beta,
-                w_dp, n_exp, use_art_stress, dvdt, a_wall):
+def particle_factors(n, m, rho, inv_rho2, vol):
+    """inv_rho2 = 1 / rho^2 (m^6/kg^2) and vol = m / rho (m^3) of the first ``n`` particles."""
+    for i in prange(n):
+        inv_rho2[i] = 1.0 / (rho[i] * rho[i])
+        vol[i] = m[i] / rho[i]
+
+
+@njit_serial
+def _force_row(i, n_real, x, v, m, rho, inv_rho2, sigma, rstress, has_r, start, nbr, h, c0,
+               alpha, beta, n_exp, h2, support2, hinv, a_d, c_f, inv_wdp, dvdt, a_wall,
+               pair_j, pair_gw, pair_n):
+    """One destination row of :func:`pair_forces` (a serial function: Numba optimises it
+    better than the same code written inside the ``prange`` loop)."""
+    xi0 = x[i, 0]
+    xi1 = x[i, 1]
+    xi2 = x[i, 2]
+    vi0 = v[i, 0]
+    vi1 = v[i, 1]
+    vi2 = v[i, 2]
+    rhoi = rho[i]
+    ri2 = inv_rho2[i]
+    si0 = sigma[i, 0] * ri2
+    si1 = sigma[i, 1] * ri2
+    si2 = sigma[i, 2] * ri2
+    si3 = sigma[i, 3] * ri2
+    si4 = sigma[i, 4] * ri2
+    si5 = sigma[i, 5] * ri2
+    hri = has_r[i]
+    a0 = 0.0
+    a1 = 0.0
+    a2 = 0.0
+    w0 = 0.0
+    w1 = 0.0
+    w2 = 0.0
+    k = start[i]
+    for p in range(start[i], start[i + 1]):
+        j = nbr[p]
+        dx0 = xi0 - x[j, 0]
+        dx1 = xi1 - x[j, 1]
+        dx2 = xi2 - x[j, 2]
+        r2 = dx0 * dx0 + dx1 * dx1 + dx2 * dx2
+        if r2 >= support2:
+            continue
+        t = 1.0 - 0.5 * math.sqrt(r2) * hinv
+        fr = c_f * t * t * t
+        gw0 = fr * dx0
+        gw1 = fr * dx1
+        gw2 = fr * dx2
+        pair_j[k] = j
+        pair_gw[k, 0] = gw0
+        pair_gw[k, 1] = gw1
+        pair_gw[k, 2] = gw2
+        k += 1
+        rj2 = inv_rho2[j]
+        t0 = si0 + sigma[j, 0] * rj2
+        t1 = si1 + sigma[j, 1] * rj2
+        t2 = si2 + sigma[j, 2] * rj2
+        t3 = si3 + sigma[j, 3] * rj2
+        t4 = si4 + sigma[j, 4] * rj2
+        t5 = si5 + sigma[j, 5] * rj2
+        vx = (vi0 - v[j, 0]) * dx0 + (vi1 - v[j, 1]) * dx1 + (vi2 - v[j, 2]) * dx2
+        if vx < 0.0:
+            mu = h * vx / (r2 + 0.01 * h2)
+            pi_ij = (-alpha * c0 * mu + beta * mu * mu) / (0.5 * (rhoi + rho[j]))
+            t0 -= pi_ij
+            t1 -= pi_ij
+            t2 -= pi_ij
+        if hri != 0 or has_r[j] != 0:
+            q = 2.0 * (1.0 - t)
+            wq = a_d * t * t * t * t * (2.0 * q + 1.0)
+            fn = (wq * inv_wdp) ** n_exp
+            t0 += (rstress[i, 0] + rstress[j, 0]) * fn
+            t1 += (rstress[i, 1] + rstress[j, 1]) * fn
+            t2 += (rstress[i, 2] + rstress[j, 2]) * fn
+            t3 += (rstress[i, 3] + rstress[j, 3]) * fn
+            t4 += (rstress[i, 4] + rstress[j, 4]) * fn
+            t5 += (rstress[i, 5] + rstress[j, 5]) * fn
+        mj = m[j]
+        f0 = mj * (t0 * gw0 + t3 * gw1 + t4 * gw2)
+        f1 = mj * (t3 * gw0 + t1 * gw1 + t5 * gw2)
+        f2 = mj * (t4 * gw0 + t5 * gw1 + t2 * gw2)
+        a0 += f0
+        a1 += f1
+        a2 += f2
+        if j >= n_real:
+            w0 += f0
+            w1 += f1
+            w2 += f2
+    pair_n[i] = k - start[i]
+    dvdt[i, 0] = a0
+    dvdt[i, 1] = a1
+    dvdt[i, 2] = a2
+    a_wall[i, 0] = w0
+    a_wall[i, 1] = w1
+    a_wall[i, 2] = w2
+
+
+@njit_parallel
+def pair_forces(n_real, x, v, m, rho, inv_rho2, sigma, rstress, has_r, start, nbr, h, c0,
+                alpha, beta, w_dp, n_exp, dvdt, a_wall, pair_j, pair_gw, pair_n):
     """Fill ``dvdt`` (m/s^2, without gravity) and ``a_wall`` (m/s^2 from wall ghosts) of the
-    first ``n_real`` particles. ``x``, ``v`` (n, 3); ``m`` (kg), ``rho`` (kg/m^3) (n,);
-    ``sigma``, ``rstress`` (n, 6) Pa and Pa m^6/kg^2; ``start``/``nbr`` the neighbour rows;
-    ``h`` (m); ``c0`` sound speed (m/s); ``alpha``, ``beta`` viscosity coefficients (1);
-    ``w_dp`` = W(dp, h) (1/m^3); ``n_exp`` artificial-stress exponent (1);
-    ``use_art_stress`` 0 or 1."""
+    first ``n_real`` particles, and the in-support pairs ``pair_j`` (int32), ``pair_gw``
+    (grad_i W_ij, 1/m^4, (len(nbr), 3)) and their number per particle ``pair_n``.
+
+    ``x``, ``v`` (n, 3) m and m/s; ``m`` (kg), ``rho`` (kg/m^3), ``inv_rho2`` (n,);
+    ``sigma``, ``rstress`` (n, 6) Pa and Pa m^6/kg^2; ``has_r`` (n,) int8, 1 where rstress is
+    not zero; ``start``/``nbr`` the neighbour rows; ``h`` (m); ``c0`` sound speed (m/s);
+    ``alpha``, ``beta`` viscosity coefficients (1); ``w_dp`` = W(dp, h) (1/m^3); ``n_exp``
+    artificial-stress exponent (1)."""
     h2 = h * h
     support2 = 4.0 * h2
+    hinv = 1.0 / h
+    a_d = wendland_norm(h)
+    c_f = -5.0 * a_d / h2
+    inv_wdp = 1.0 / w_dp
     for i in prange(n_real):
-        xi0 = x[i, 0]
-        xi1 = x[i, 1]
-        xi2 = x[i, 2]
-        vi0 = v[i, 0]
-        vi1 = v[i, 1]
-        vi2 = v[i, 2]
-        rhoi = rho[i]
-        ri2 = 1.0 / (rhoi * rhoi)
-        si0 = sigma[i, 0] * ri2
-        si1 = sigma[i, 1] * ri2
-        si2 = sigma[i, 2] * ri2
-        si3 = sigma[i, 3] * ri2
-        si4 = sigma[i, 4] * ri2
-        si5 = sigma[i, 5] * ri2
-        ra0 = rstress[i, 0]
-        ra1 = rstress[i, 1]
-        ra2 = rstress[i, 2]
-        ra3 = rstress[i, 3]
-        ra4 = rstress[i, 4]
-        ra5 = rstress[i, 5]
-        a0 = 0.0
-        a1 = 0.0
-        a2 = 0.0
-        w0 = 0.0
-        w1 = 0.0
-        w2 = 0.0
-        for p in range(start[i], start[i + 1]):
-            j = nbr[p]
-            dx0 = xi0 - x[j, 0]
-            dx1 = xi1 - x[j, 1]
-            dx2 = xi2 - x[j, 2]
-            r2 = dx0 * dx0 + dx1 * dx1 + dx2 * dx2
-            if r2 >= support2:
-                continue
-            r = math.sqrt(r2)
-            fr = wendland_f(r, h)
-            gw0 = fr * dx0
-            gw1 = fr * dx1
-            gw2 = fr * dx2
-            mj = m[j]
-            rhoj = rho[j]
-            rj2 = 1.0 / (rhoj * rhoj)
-            t0 = si0 + sigma[j, 0] * rj2
-            t1 = si1 + sigma[j, 1] * rj2
-            t2 = si2 + sigma[j, 2] * rj2
-            t3 = si3 + sigma[j, 3] * rj2
-            t4 = si4 + sigma[j, 4] * rj2
-            t5 = si5 + sigma[j, 5] * rj2
-            vx = ((vi0 - v[j, 0]) * dx0 + (vi1 - v[j, 1]) * dx1 + (vi2 - v[j, 2]) * dx2)
-            if vx < 0.0:
-                mu = h * vx / (r2 + 0.01 * h2)
-                pi_ij = (-alpha * c0 * mu + beta * mu * mu) / (0.5 * (rhoi + rhoj))
-                t0 -= pi_ij
-                t1 -= pi_ij
-                t2 -= pi_ij
-            if use_art_stress != 0:
-                fn = (wendland_w(r, h) / w_dp) ** n_exp
-                t0 += (ra0 + rstress[j, 0]) * fn
-                t1 += (ra1 + rstress[j, 1]) * fn
-                t2 += (ra2 + rstress[j, 2]) * fn
-                t3 += (ra3 + rstress[j, 3]) * fn
-                t4 += (ra4 + rstress[j, 4]) * fn
-                t5 += (ra5 + rstress[j, 5]) * fn
-            f0 = mj * (t0 * gw0 + t3 * gw1 + t4 * gw2)
-            f1 = mj * (t3 * gw0 + t1 * gw1 + t5 * gw2)
-            f2 = mj * (t4 * gw0 + t5 * gw1 + t2 * gw2)
-            a0 += f0
-            a1 += f1
-            a2 += f2
-            if j >= n_real:
-                w0 += f0
-                w1 += f1
-                w2 += f2
-        dvdt[i, 0] = a0
-        dvdt[i, 1] = a1
-        dvdt[i, 2] = a2
-        a_wall[i, 0] = w0
-        a_wall[i, 1] = w1
-        a_wall[i, 2] = w2
+        _force_row(i, n_real, x, v, m, rho, inv_rho2, sigma, rstress, has_r, start, nbr, h,
+                   c0, alpha, beta, n_exp, h2, support2, hinv, a_d, c_f, inv_wdp, dvdt,
+                   a_wall, pair_j, pair_gw, pair_n)
 
 
 @njit_parallel
-def pair_velocity_gradient(n_real, x, v, m, rho, start, nbr, h, drho, grad_v):
+def pair_velocity_gradient(n_real, v, m, vol, start, pair_j, pair_gw, pair_n, drho, grad_v):
     """Fill ``drho`` (kg/m^3/s) and ``grad_v`` (1/s, 9 components row-major dv^a/dx^b) of
-    the first ``n_real`` particles (arguments as in :func:`pair_forces`)."""
-    support2 = 4.0 * h * h
+    the first ``n_real`` particles over the in-support pairs stored by :func:`pair_forces`
+    (positions must not have moved since); ``vol`` = m / rho (m^3)."""
     for i in prange(n_real):
-        xi0 = x[i, 0]
-        xi1 = x[i, 1]
-        xi2 = x[i, 2]
         vi0 = v[i, 0]
         vi1 = v[i, 1]
         vi2 = v[i, 2]
@@ -158,24 +187,16 @@ def pair_velocity_gradient(n_real, x, v, m, rho, start, nbr, h, drho, grad_v):
         g20 = 0.0
         g21 = 0.0
         g22 = 0.0
-        for p in range(start[i], start[i + 1]):
-            j = nbr[p]
-            dx0 = xi0 - x[j, 0]
-            dx1 = xi1 - x[j, 1]
-            dx2 = xi2 - x[j, 2]
-            r2 = dx0 * dx0 + dx1 * dx1 + dx2 * dx2
-            if r2 >= support2:
-                continue
-            fr = wendland_f(math.sqrt(r2), h)
-            gw0 = fr * dx0
-            gw1 = fr * dx1
-            gw2 = fr * dx2
+        for p in range(start[i], start[i] + pair_n[i]):
+            j = pair_j[p]
+            gw0 = pair_gw[p, 0]
+            gw1 = pair_gw[p, 1]
+            gw2 = pair_gw[p, 2]
             dv0 = vi0 - v[j, 0]
             dv1 = vi1 - v[j, 1]
             dv2 = vi2 - v[j, 2]
-            mj = m[j]
-            d_rho += mj * (dv0 * gw0 + dv1 * gw1 + dv2 * gw2)
-            vj = mj / rho[j]
+            d_rho += m[j] * (dv0 * gw0 + dv1 * gw1 + dv2 * gw2)
+            vj = vol[j]
             g00 -= vj * dv0 * gw0
             g01 -= vj * dv0 * gw1
             g02 -= vj * dv0 * gw2

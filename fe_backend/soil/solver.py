@@ -166,6 +166,9 @@ class SPHSolver:
         self.rho = np.ones(n_all)
         self.sigma = np.zeros((n_all, 6))
         self.rstress = np.zeros((n_all, 6))
+        self._has_r = np.zeros(n_all, dtype=np.int8)
+        self._inv_rho2 = np.zeros(n_all)
+        self._vol = np.zeros(n_all)
         self.x[: self.n] = x[: self.n]
         self.v[: self.n] = v[: self.n]
         self.m[: self.n] = m[: self.n]
@@ -184,6 +187,10 @@ class SPHSolver:
         self._alloc(x, v, m, rho, sigma, self.ghost_parent.shape[0])
         self._update_ghosts()
         self.neighbours.build(self.x, n)
+        n_cand = self.neighbours.nbr.shape[0]
+        self._pair_j = np.zeros(n_cand, dtype=np.int32)
+        self._pair_gw = np.zeros((n_cand, 3))
+        self._pair_n = np.zeros(n, dtype=np.int64)
 
     def _update_ghosts(self):
         kb.update_ghosts(self.n, self.ghost_parent, self.ghost_code, self.x, self.v, self.m,
@@ -203,24 +210,30 @@ class SPHSolver:
     # ---- physics -----------------------------------------------------------------------
     def compute_forces(self) -> None:
         """Ghosts, artificial stress and accelerations ``dvdt``, ``a_wall`` at the current
-        state."""
+        state (also stores the in-support pairs for :meth:`compute_velocity_gradient`)."""
         s = self.settings
         self._update_ghosts()
-        use_as = 1 if s.artificial_stress > 0 else 0
-        if use_as:
-            kc.artificial_stress(self.x.shape[0], self.sigma, self.rho, s.artificial_stress,
-                                 self.rstress)
-        kr.pair_forces(self.n, self.x, self.v, self.m, self.rho, self.sigma, self.rstress,
-                       self.neighbours.start, self.neighbours.nbr, self.h, self.c0,
+        n_all = self.x.shape[0]
+        kr.particle_factors(n_all, self.m, self.rho, self._inv_rho2, self._vol)
+        if s.artificial_stress > 0:
+            kc.artificial_stress(n_all, self.sigma, self.rho, s.artificial_stress,
+                                 self.rstress, self._has_r)
+        else:
+            self._has_r[:] = 0
+        nl = self.neighbours
+        kr.pair_forces(self.n, self.x, self.v, self.m, self.rho, self._inv_rho2, self.sigma,
+                       self.rstress, self._has_r, nl.start, nl.nbr, self.h, self.c0,
                        s.alpha_viscosity, s.beta_viscosity, self.w_dp,
-                       s.artificial_stress_exponent, use_as, self.dvdt, self.a_wall)
+                       s.artificial_stress_exponent, self.dvdt, self.a_wall, self._pair_j,
+                       self._pair_gw, self._pair_n)
 
     def compute_velocity_gradient(self) -> None:
-        """Ghosts and ``drho``, ``grad_v`` at the current positions and velocities."""
+        """Ghost velocities and ``drho``, ``grad_v`` over the pairs found by the last
+        :meth:`compute_forces` (positions unchanged since)."""
         self._update_ghosts()
-        kr.pair_velocity_gradient(self.n, self.x, self.v, self.m, self.rho,
-                                  self.neighbours.start, self.neighbours.nbr, self.h,
-                                  self.drho, self.grad_v)
+        kr.pair_velocity_gradient(self.n, self.v, self.m, self._vol, self.neighbours.start,
+                                  self._pair_j, self._pair_gw, self._pair_n, self.drho,
+                                  self.grad_v)
 
     def step(self, damping: float | None = None) -> None:
         """Advance one time step ``dt`` (symplectic Euler, see
