@@ -32,6 +32,7 @@ _EXPORTS = {
         "camber_step_release", "lateral_stiffness_rigid", "lateral_stiffness_soil",
         "soil_vertical_stiffness", "longitudinal_slip_sweep", "cornering_sweep",
         "rolling_resistance", "rolling_resistance_multipass", "pressure_sinkage", "shear_box",
+        "RECORD_KINDS", "from_record",
     ),
 }
 _WHERE = {name: mod for mod, names in _EXPORTS.items() for name in names}

@@ -84,48 +84,11 @@ def register(sub) -> None:
     p.set_defaults(handler=run)
 
 
-def _mass(args, rec, need: str | None):
-    """Mass or inertia from the flags, else from the rig; ``need`` in (None, 'mass',
-    'inertia')."""
-    if args.mass_kg is not None:
-        if need == "inertia":
-            raise ValueError("this kind is a rotation: give --inertia-kg-m2, not --mass-kg")
-        return args.mass_kg
-    if args.inertia_kg_m2 is not None:
-        if need == "mass":
-            raise ValueError("this kind is a translation: give --mass-kg, not --inertia-kg-m2")
-        return args.inertia_kg_m2
-    key = {"mass": "mass_kg", "inertia": "inertia_kg_m2"}.get(need)
-    if key and key in rec.rig:
-        return float(rec.rig[key])
-    if need is not None:
-        flag = "--mass-kg" if need == "mass" else "--inertia-kg-m2"
-        raise ValueError(f"{args.kind} needs the oscillating {need}: give {flag} (or put "
-                         f"{key} in the sidecar's rig)")
-    return None
-
-
 def _col(rec, name, path):
     if name not in rec.columns:
         raise ValueError(f"{path}: record has no column {name!r} (columns: "
                          f"{', '.join(rec.column_names())}); expected {name}_<unit>")
     return rec.columns[name]
-
-
-def _rig(rec, key, flag_value=None, path=""):
-    if flag_value is not None:
-        return flag_value
-    if key in rec.rig:
-        return float(rec.rig[key])
-    raise ValueError(f"{path}: sidecar rig has no {key!r}")
-
-
-def _expect_unit(rec, name, si, path):
-    _col(rec, name, path)
-    u = rec.units.get(name)
-    if u != si:
-        raise ValueError(f"{path}: column {name!r} must be in a unit of {si!r}, got "
-                         f"{u or 'no unit'!r}")
 
 
 def _identify(args):
@@ -149,7 +112,7 @@ def _identify(args):
         else:
             raise ValueError(f"{path}: {len(others)} response columns {others}; choose one "
                              "with --column")
-        m = _mass(args, rec, None)
+        m = args.mass_kg if args.mass_kg is not None else args.inertia_kg_m2
         summ = free_decay(t, rec.columns[name], drift=args.drift, baseline=args.baseline)
         out = summ.as_dict(m)
         out.update({"kind": kind, "record": str(path), "column": name,
@@ -157,59 +120,13 @@ def _identify(args):
         return out
     rec = read_record(path)
     _check_kind(rec, kind, path)
-    c = lambda n: _col(rec, n, path)  # noqa: E731
-    if kind == "vertical-stiffness":
-        r = P.vertical_stiffness_ramp(c("deflection"), c("force"))
-    elif kind == "drum-cleat":
-        sp = _rig(rec, "drum_speed_rad_per_s", args.drum_speed_rad_per_s, path)
-        r = P.drum_cleat_first_mode(rec.t, c("force"), drum_speed_rad_per_s=sp,
-                                    drum_radius_m=rec.rig.get("drum_radius_m"),
-                                    wheel_radius_m=rec.rig.get("wheel_radius_m"))
-    elif kind == "rotational-step-release":
-        _expect_unit(rec, "theta", "rad", path)
-        r = P.rotational_step_release(rec.t, c("moment"), c("theta"),
-                                      inertia_kg_m2=_mass(args, rec, "inertia"))
-    elif kind == "translational-step-release":
-        _expect_unit(rec, "y", "m", path)
-        r = P.translational_step_release(rec.t, c("force"), c("y"), mass_kg=_mass(args, rec, "mass"))
-    elif kind == "camber-step-release":
-        _expect_unit(rec, "gamma", "rad", path)
-        r = P.camber_step_release(rec.t, c("moment"), c("gamma"),
-                                  inertia_kg_m2=_mass(args, rec, "inertia"))
-    elif kind == "lateral-rigid":
-        _expect_unit(rec, "y", "m", path)
-        r = P.lateral_stiffness_rigid(rec.t, c("force"), c("y"), mass_kg=_mass(args, rec, "mass"))
-    elif kind == "lateral-soil":
-        _expect_unit(rec, "y", "m", path)
-        r = P.lateral_stiffness_soil(rec.t, c("force"), c("y"), mass_kg=_mass(args, rec, "mass"),
-                                     k_l_N_per_m=_rig(rec, "k_l_N_per_m", args.k_l, path))
-    elif kind == "soil-vertical":
-        r = P.soil_vertical_stiffness(c("sinkage"), c("force"))
-    elif kind == "slip-sweep":
-        r = P.longitudinal_slip_sweep(
-            c("v"), c("omega"), c("fx"), radius_m=_rig(rec, "radius_m", None, path),
-            contact_half_length_m=rec.rig.get("contact_half_length_m"),
-            tread_speed_m_per_s=rec.rig.get("tread_speed_m_per_s"))
-    elif kind == "cornering-sweep":
-        _expect_unit(rec, "alpha", "rad", path)
-        r = P.cornering_sweep(c("alpha"), c("fy"), rec.columns.get("mz"))
-    elif kind == "rolling-resistance":
-        r = P.rolling_resistance(rec.t, c("fx"), c("fz"))
-    elif kind == "pressure-sinkage":
-        z, p = c("z"), c("p")
-        _expect_unit(rec, "p", "Pa", path)
-        if "b" in rec.columns:
-            b = rec.columns["b"]
-            plates = [(bb, z[b == bb], p[b == bb]) for bb in sorted(set(b.tolist()))]
-        else:
-            plates = [(_rig(rec, "plate_size_m", None, path), z, p)]
-        r = P.pressure_sinkage(plates)
-    elif kind == "shear-box":
-        s, j, tau = c("sigma"), c("j"), c("tau")
-        runs = [(ss, j[s == ss], tau[s == ss]) for ss in sorted(set(s.tolist()))]
-        r = P.shear_box(runs)
-    else:  # pragma: no cover - argparse restricts the choices
-        raise ValueError(f"unknown kind {kind!r}")
+    if kind == "lateral-soil" and rec.kind == "lateral_step_release":
+        rkind = "lateral_step_release_soil"
+    else:
+        rkind = KINDS[kind][0]
+    r = P.from_record(rec, rkind, mass_kg=args.mass_kg, inertia_kg_m2=args.inertia_kg_m2,
+                      k_l_N_per_m=args.k_l, drum_speed_rad_per_s=args.drum_speed_rad_per_s,
+                      where=str(path))
     out = r.as_dict()
     out.update({"kind": kind, "record": str(path), "condition": rec.condition})
     return out

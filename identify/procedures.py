@@ -61,6 +61,8 @@ __all__ = [
     "rolling_resistance_multipass",
     "pressure_sinkage",
     "shear_box",
+    "RECORD_KINDS",
+    "from_record",
 ]
 
 
@@ -709,3 +711,142 @@ def shear_box(runs, *, area_m2: float | None = None) -> ProcedureResult:
         {"sigma_Pa": sig, "tau_max_Pa": tmax, "K_per_run_m": Ks.tolist(),
          "K_per_run_m_std": Ks_std.tolist(), "mohr_coulomb": mc.as_dict()},
     )
+
+
+# --------------------------------------------------------------------------- records
+
+#: Record kind (sidecar ``kind``) -> (procedure, columns it reads with their SI units, rig keys).
+RECORD_KINDS = {
+    "vertical_stiffness": ("vertical_stiffness_ramp", {"deflection": "m", "force": "N"}, ()),
+    "drum_cleat": ("drum_cleat_first_mode", {"force": "N"},
+                   ("drum_speed_rad_per_s", "[drum_radius_m]", "[wheel_radius_m]")),
+    "rotational_step_release": ("rotational_step_release", {"moment": "N_m", "theta": "rad"},
+                                ("inertia_kg_m2",)),
+    "translational_step_release": ("translational_step_release", {"force": "N", "y": "m"},
+                                   ("mass_kg",)),
+    "camber_step_release": ("camber_step_release", {"moment": "N_m", "gamma": "rad"},
+                            ("inertia_kg_m2",)),
+    "lateral_step_release": ("lateral_stiffness_rigid", {"force": "N", "y": "m"}, ("mass_kg",)),
+    "lateral_step_release_soil": ("lateral_stiffness_soil", {"force": "N", "y": "m"},
+                                  ("mass_kg", "k_l_N_per_m")),
+    "soil_vertical_stiffness": ("soil_vertical_stiffness", {"sinkage": "m", "force": "N"}, ()),
+    "slip_sweep": ("longitudinal_slip_sweep", {"v": "m_per_s", "omega": "rad_per_s", "fx": "N"},
+                   ("radius_m", "[contact_half_length_m]", "[tread_speed_m_per_s]")),
+    "cornering_sweep": ("cornering_sweep", {"alpha": "rad", "fy": "N", "[mz]": "N_m"}, ()),
+    "rolling_resistance": ("rolling_resistance", {"fx": "N", "fz": "N"}, ()),
+    "pressure_sinkage": ("pressure_sinkage", {"z": "m", "p": "Pa", "[b]": "m"},
+                         ("[plate_size_m]",)),
+    "shear_box": ("shear_box", {"sigma": "Pa", "j": "m", "tau": "Pa"}, ()),
+}
+
+
+def from_record(record, kind: str | None = None, *, mass_kg: float | None = None,
+                inertia_kg_m2: float | None = None, k_l_N_per_m: float | None = None,
+                drum_speed_rad_per_s: float | None = None, where: str = "record") -> ProcedureResult:
+    """Run the procedure of a :class:`rigidring.records.Record`.
+
+    The procedure, the columns read (base names, SI units) and the rig settings used are
+    listed in :data:`RECORD_KINDS` (``[name]`` marks an optional one). Mass, inertia, ``k_l``
+    and drum speed given as arguments take precedence over the sidecar's rig entries
+    (``mass_kg``, ``inertia_kg_m2``, ``k_l_N_per_m``, ``drum_speed_rad_per_s``).
+
+    Parameters
+    ----------
+    record : rigidring.records.Record
+    kind : str, optional
+        Record kind to run; default ``record.kind``.
+    mass_kg, inertia_kg_m2 : float, optional
+        Oscillating mass (kg) or inertia (kg m^2) for the step-release kinds.
+    k_l_N_per_m : float (N/m), optional
+        Rigid-ground lateral stiffness for ``lateral_step_release_soil``.
+    drum_speed_rad_per_s : float (rad/s), optional
+        Drum speed for ``drum_cleat``.
+    where : str
+        Name of the record in error messages (its path).
+
+    Raises
+    ------
+    IdentificationError
+        Unknown kind, a missing column or rig entry, a column in the wrong unit, a mass given
+        for a rotation (or an inertia for a translation), and the procedure's own errors.
+    """
+    kind = record.kind if kind is None else kind
+    if kind not in RECORD_KINDS:
+        raise IdentificationError(f"{where}: no procedure for record kind {kind!r} (known: "
+                                  f"{', '.join(sorted(RECORD_KINDS))})")
+    name, cols, _ = RECORD_KINDS[kind]
+    data = {}
+    for c, si in cols.items():
+        optional = c.startswith("[")
+        c = c.strip("[]")
+        if c not in record.columns:
+            if optional:
+                continue
+            raise IdentificationError(
+                f"{where}: a {kind} record needs column {c!r} in {si!r} (e.g. '{c}_{si}'); "
+                f"it has {', '.join(record.column_names())}")
+        if record.units.get(c) != si:
+            raise IdentificationError(f"{where}: column {c!r} must be in a unit of {si!r}, got "
+                                      f"{record.units.get(c) or 'no unit'!r}")
+        data[c] = record.columns[c]
+    rig = record.rig
+
+    def rig_value(key, given, what):
+        if given is not None:
+            return float(given)
+        if key in rig:
+            return float(rig[key])
+        raise IdentificationError(f"{where}: {kind} needs {what}: pass it, or put {key!r} in "
+                                  "the sidecar's rig")
+
+    def mass():
+        if inertia_kg_m2 is not None:
+            raise IdentificationError(f"{where}: {kind} is a translation: give a mass (kg), not "
+                                      "an inertia")
+        return rig_value("mass_kg", mass_kg, "the oscillating mass (kg)")
+
+    def inertia():
+        if mass_kg is not None:
+            raise IdentificationError(f"{where}: {kind} is a rotation: give an inertia "
+                                      "(kg m^2), not a mass")
+        return rig_value("inertia_kg_m2", inertia_kg_m2, "the oscillating inertia (kg m^2)")
+
+    t = record.t
+    func = globals()[name]
+    if kind == "vertical_stiffness":
+        return func(data["deflection"], data["force"])
+    if kind == "drum_cleat":
+        return func(t, data["force"], drum_speed_rad_per_s=rig_value(
+            "drum_speed_rad_per_s", drum_speed_rad_per_s, "the drum speed (rad/s)"),
+            drum_radius_m=rig.get("drum_radius_m"), wheel_radius_m=rig.get("wheel_radius_m"))
+    if kind == "rotational_step_release":
+        return func(t, data["moment"], data["theta"], inertia_kg_m2=inertia())
+    if kind == "camber_step_release":
+        return func(t, data["moment"], data["gamma"], inertia_kg_m2=inertia())
+    if kind in ("translational_step_release", "lateral_step_release"):
+        return func(t, data["force"], data["y"], mass_kg=mass())
+    if kind == "lateral_step_release_soil":
+        return func(t, data["force"], data["y"], mass_kg=mass(), k_l_N_per_m=rig_value(
+            "k_l_N_per_m", k_l_N_per_m, "the rigid-ground lateral stiffness k_l (N/m)"))
+    if kind == "soil_vertical_stiffness":
+        return func(data["sinkage"], data["force"])
+    if kind == "slip_sweep":
+        return func(data["v"], data["omega"], data["fx"],
+                    radius_m=rig_value("radius_m", None, "the rolling radius (m)"),
+                    contact_half_length_m=rig.get("contact_half_length_m"),
+                    tread_speed_m_per_s=rig.get("tread_speed_m_per_s"))
+    if kind == "cornering_sweep":
+        return func(data["alpha"], data["fy"], data.get("mz"))
+    if kind == "rolling_resistance":
+        return func(t, data["fx"], data["fz"])
+    if kind == "pressure_sinkage":
+        z, p = data["z"], data["p"]
+        if "b" in data:
+            b = data["b"]
+            plates = [(bb, z[b == bb], p[b == bb]) for bb in sorted(set(b.tolist()))]
+        else:
+            plates = [(rig_value("plate_size_m", None, "the plate size (m)"), z, p)]
+        return func(plates)
+    # shear_box: rows grouped by normal stress
+    s, j, tau = data["sigma"], data["j"], data["tau"]
+    return func([(ss, j[s == ss], tau[s == ss]) for ss in sorted(set(s.tolist()))])

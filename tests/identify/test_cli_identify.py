@@ -114,7 +114,7 @@ def test_free_decay_bad_input(tmp_path, capsys, case, match):
 def test_missing_sidecar_and_wrong_units(tmp_path, capsys):
     """Kinds other than free-decay need the sidecar (the message names the missing file);
     a displacement column in radians for a translational test is refused; a rotation kind
-    refuses --mass-kg."""
+    refuses a mass."""
     t = np.arange(0, 1.0, 1e-3)
     bare = _bare_csv(tmp_path / "nosidecar.csv", t, np.sin(t), header="t_s,y_m")
     code, _, err = _run(capsys, "identify", "lateral-rigid", str(bare), "--mass-kg", "67.2")
@@ -124,7 +124,7 @@ def test_missing_sidecar_and_wrong_units(tmp_path, capsys):
     assert code == 2 and "'y' must be in a unit of 'm'" in err
     csv = _record(tmp_path, kind="rotational_step_release", y_col="theta_rad", f_col="moment_N_m")
     code, _, err = _run(capsys, "identify", "rotational-step-release", str(csv), "--mass-kg", "37.2")
-    assert code == 2 and "--inertia-kg-m2" in err
+    assert code == 2 and "give an inertia" in err
 
 
 def test_kind_mismatch_and_missing_mass(tmp_path, capsys):
@@ -132,7 +132,7 @@ def test_kind_mismatch_and_missing_mass(tmp_path, capsys):
     code, _, err = _run(capsys, "identify", "slip-sweep", str(csv))
     assert code == 2 and "sidecar says kind" in err
     code, _, err = _run(capsys, "identify", "translational-step-release", str(csv))
-    assert code == 2 and "--mass-kg" in err
+    assert code == 2 and "oscillating mass" in err
 
 
 def _write(tmp_path, name, kind, cols, rig=None):

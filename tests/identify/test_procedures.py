@@ -188,3 +188,19 @@ def test_pressure_sinkage_and_shear_box_procedures():
     assert r["c"] == pytest.approx(c, rel=0.01)
     assert r["phi"] == pytest.approx(phi, rel=0.01)
     assert r["K"] == pytest.approx(K, rel=0.01)
+
+
+def test_from_record_maps_kind_columns_and_rig():
+    """A Record of the k_l test with the mass in the rig runs lateral_stiffness_rigid; a
+    missing column is named with the unit it needs."""
+    from rigidring.records import Record
+
+    k, m = 287.9e3, 67.2
+    t, f, y = _step(k, m, 0.1, 1.5e3, fs=1000, duration=1.5)
+    rec = Record.from_columns("lateral_step_release", {"t_s": t, "force_N": f, "y_m": y},
+                              rig={"mass_kg": m}, source="tests")
+    r = P.from_record(rec)
+    assert r["k_l"] == pytest.approx(k, rel=0.01)
+    rec = Record.from_columns("lateral_step_release", {"t_s": t, "force_N": f}, source="tests")
+    with pytest.raises(IdentificationError, match="needs column 'y' in 'm'"):
+        P.from_record(rec, mass_kg=m)
