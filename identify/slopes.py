@@ -220,8 +220,8 @@ def slope_at_zero(x, y, *, x_max: float | None = None, degree: int | None = None
     ``x_max`` fixes the region instead; with ``degree=1`` and ``x_max=0.1`` this is the study's
     straight line through 0-10 % slip (Eq. 6-18). Standard errors use one noise level for all
     regions, from the second differences of ``y`` ordered by ``x`` (or the residual of
-    the widest higher-order fit, if smaller); the reported
-    ``slope_std`` is the root of the estimated mean-square error (bias included).
+    the widest higher-order fit, if smaller); the reported ``slope_std`` is
+    ``sqrt(se^2 + (b - b_hi)^2)`` in the chosen region (bias included, conservatively).
 
     Parameters
     ----------
@@ -288,19 +288,23 @@ def slope_at_zero(x, y, *, x_max: float | None = None, degree: int | None = None
     # estimated mean-square error: (bias estimate)^2 + variance. The bias is estimated as the
     # difference from the slope one degree higher; for nested least-squares fits that
     # difference has variance se_hi^2 - se^2, which is removed from its square.
-    mse = []
+    mse, raw = [], []
     for r, sel, b, sb, *_ in fits:
         if degree < 3 and int(sel.sum()) > degree + 4:
             b_hi, sb_hi, _, _, s_hi = _local_poly(x[sel], y[sel], r, degree + 1, two_sided)
             if noise > 0:
                 sb_hi *= noise / max(s_hi, 1e-300)
-            bias2 = max((b - b_hi) ** 2 - max(sb_hi**2 - sb**2, 0.0), 0.0)
+            raw2 = (b - b_hi) ** 2
+            bias2 = max(raw2 - max(sb_hi**2 - sb**2, 0.0), 0.0)
         else:
-            bias2 = 0.0
+            raw2 = bias2 = 0.0
         mse.append(bias2 + sb**2)
+        raw.append(raw2 + sb**2)
     chosen = int(np.argmin(mse))
     r, sel, b, sb, a, sa, s = fits[chosen]
-    sb = math.sqrt(mse[chosen])  # standard error including the estimated bias
+    # reported uncertainty: variance plus the squared bias estimate, not reduced by its own
+    # noise (conservative: an under-estimated bias is what breaks coverage)
+    sb = math.sqrt(raw[chosen])
     lo, hi = float(x[sel].min()), float(x[sel].max())
     linear = chosen < len(fits) - 1 or len(fits) == 1
     return SlopeResult(b, sb, a, sa, (lo, hi), int(sel.sum()), float(degree), linear, s)

@@ -105,3 +105,15 @@ def test_slopes_refuse_bad_input():
         linear_range_slope(np.ones(10), np.arange(10.0))
     with pytest.raises(IdentificationError, match="too few"):
         slope_at_zero([0.0, 0.1], [0.0, 1.0])
+
+
+def test_slip_stiffness_uncertainty_covers_truth():
+    """At 0.5 % noise the reported slope_std (variance plus squared bias estimate) gives a
+    2-sigma band that covers k_k in >= 90 % of 50 seeds."""
+    kk = 51.3e3
+    cover = []
+    for seed in range(50):
+        s, f = _slip_sweep(0.005, seed)
+        r = slope_at_zero(s, f)
+        cover.append(abs(r.slope - kk) < 2 * r.slope_std)
+    assert np.mean(cover) >= 0.9
