@@ -34,6 +34,8 @@ _EXPORTS = {
         "rolling_resistance", "rolling_resistance_multipass", "pressure_sinkage", "shear_box",
         "RECORD_KINDS", "from_record",
     ),
+    "identify.derive": ("derive_tables", "study_inputs", "to_study_rows", "DerivationWarning"),
+    "identify.audit": ("audit_tables", "AuditReport", "Finding", "study_masses", "study_rig"),
 }
 _WHERE = {name: mod for mod, names in _EXPORTS.items() for name in names}
 __all__ = sorted(_WHERE)
