@@ -51,6 +51,29 @@ def _multipass(args) -> int:
     return 0
 
 
+def _validate(args) -> int:
+    from rigidring.cli import print_json
+
+    from .validate import validation_cases, write_report
+
+    report = validation_cases()
+    if args.report:
+        write_report(report, args.report)
+    if args.json:
+        print_json(report)
+    else:
+        for c in report["cases"]:
+            if c["simulated"] is None:
+                print(f"{c['name']}: measured {c['measured']:.4g} {c['unit']}; not simulated "
+                      f"({c['reason']})")
+            else:
+                print(f"{c['name']}: measured {c['measured']:.4g}, simulated "
+                      f"{c['simulated']:.4g} {c['unit']}, error {c['error_pct']:.1f} %; cause: "
+                      f"{c['cause']}; extended: {c['extended']}, error "
+                      f"{c['error_after_pct']:.1f} %")
+    return 0
+
+
 def _report(result, as_json, print_json):
     if as_json:
         print_json(result)
@@ -123,3 +146,14 @@ def register(sub) -> None:
                     help="plate pressure (kPa) of that measurement")
     mp.add_argument("--json", action="store_true", help="print JSON")
     mp.set_defaults(handler=_multipass)
+
+    val = sub.add_parser(
+        "validate", help="validation report against the reference study's measurements",
+        description="For each measured quantity of the reference study: simulated value, "
+        "error, named cause, extended model, error after extension. Cases whose simulation "
+        "does not exist yet are listed with simulated: null and the reason. Values in SI "
+        "(N/m, m, Pa; RRC dimensionless; friction angle in deg).")
+    val.add_argument("--json", action="store_true", help="print JSON {cases: [...]}")
+    val.add_argument("--report", metavar="FOLDER", help="also write validation.md, "
+                     "validation.json and plots (with matplotlib) under FOLDER")
+    val.set_defaults(handler=_validate)

@@ -60,6 +60,7 @@ __all__ = [
     "check_record",
     "diagnose_free_decay",
     "cycle_table",
+    "noise_floor",
 ]
 
 EFFECTS = ("coulomb_friction", "quadratic_damping", "hardening_stiffness",
@@ -169,6 +170,25 @@ def _peak_frequency(t, y, fmin=0.0, exclude=None):
         return float(f[np.argmax(spec)])
     j = np.flatnonzero(ok)[np.argmax(spec[ok])]
     return float(f[j])
+
+
+def noise_floor(t, y, f_hz):
+    """Model-free noise RMS from the white floor of the spectrum above 5 ``f_hz``.
+
+    For white noise of variance s^2 the periodogram ordinates |Y_k|^2 are exponential with
+    mean N s^2, so s^2 = median(|Y_k|^2) / (N ln 2); the median ignores a few spectral peaks
+    (harmonics, a higher mode). Falls back to the top half of the band when 5 f is above
+    the Nyquist frequency.
+    """
+    n = len(t)
+    dt = (t[-1] - t[0]) / (n - 1)
+    yu = np.interp(t[0] + dt * np.arange(n), t, y)
+    spec = np.abs(np.fft.rfft(yu - np.mean(yu))) ** 2
+    f = np.fft.rfftfreq(n, dt)
+    sel = f > 5 * f_hz
+    if np.count_nonzero(sel) < 20:
+        sel = f > 0.5 * f[-1]
+    return float(math.sqrt(np.median(spec[sel]) / (n * math.log(2))))
 
 
 def _modal_basis(tau, modes):
@@ -386,7 +406,9 @@ def _fit_all(t, y, hold_every=3):
     wd, sigma = p
     v0 = -sigma * coef[0] + wd * coef[1]
     base_z = [1.0, zeta, 0.0, (coef[0] + coef[2]) / amp, v0 / (amp * w_ref), coef[2] / amp]
-    noise0 = math.sqrt(rss / max(n_fit - 5, 1))
+    # The baseline residual overstates the noise when the baseline is wrong: use the
+    # spectrum's white floor to decide which cycles stand clear of the noise.
+    noise0 = noise_floor(t, y, p[0] / (2 * np.pi))
     table = cycle_table(t, y, coef[2], p[0] / (2 * np.pi), noise0)
 
     # Envelope regression -dA/dt / w = zeta A + (2/pi) d + (4/(3 pi)) q A^2 seeds the fits.

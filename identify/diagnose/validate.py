@@ -1,0 +1,246 @@
+"""Validation report on the reference study's measured data (issue 8, item 4).
+
+For each measured quantity: the simulated value, the error, the named cause, the extended
+model and the error after extension. The FE tire and SPH soil simulations live in
+``fe_backend``, which ``identify`` does not import (one direction of dependence); their cases
+are listed with ``simulated: None`` and the reason, never filled with the study's numbers.
+The cases computable here:
+
+* ``multipass_rrc``: measured pass-2 rolling resistance, each load held out in turn
+  (calibration on the other five measured points), no-memory baseline versus the soil-memory
+  model (``identify.diagnose.multipass``); pass 3 is predicted for the record.
+* ``lateral_stiffness_on_soil``: the study's total lateral stiffness on clayey loam is higher
+  than on rigid ground at all nine conditions. A soil spring in series,
+  1/k_tot = 1/k_l + 1/k_s, can only lower it, whatever k_s > 0; the soil must add a parallel
+  path (soil resistance on the sunk lugs and sidewall, bulldozing) or stiffen the tread path
+  (the contact patch grows and the lugs interlock). Both are fitted and compared by
+  leave-one-condition-out error.
+
+References
+----------
+Wong J.Y. (2008) Theory of Ground Vehicles, 4th ed., Wiley, sec. 2.7 (bulldozing, lateral
+soil resistance) and sec. 1.3 (cornering on soft ground).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from rigidring.reference import data_path, printed_rows
+
+__all__ = ["validation_cases", "write_report"]
+
+_FE = ("needs the FE tire on rigid ground (fe_backend virtual test rig); identify does not "
+       "import fe_backend, and no simulated result is stored yet")
+_SPH = ("needs the SPH soil calibration tests (fe_backend soil box); no simulated result is "
+        "stored yet")
+
+
+def _measured_tire():
+    import csv
+    out = {}
+    with open(data_path("hlfs_tire_validation_measured.csv"), newline="") as fh:
+        for row in csv.DictReader(fh):
+            if row["measured"].strip():
+                out[row["test"]] = (float(row["measured"]) * 1e3, row)  # N/mm -> N/m
+    return out
+
+
+def _soil_targets():
+    import csv
+    out = {}
+    with open(data_path("soil_calibration_targets.csv"), newline="") as fh:
+        for row in csv.DictReader(fh):
+            if row["source"].startswith("MEASURED") and row["soil"] == "clayey_loam":
+                out[row["quantity"]] = float(row["value"])
+    with open(data_path("soil_stress_at_depth.csv"), newline="") as fh:
+        for row in csv.DictReader(fh):
+            if row["source"].startswith("MEASURED"):
+                out["stress_200mm_kPa"] = float(row["max_stress_kPa"])
+    return out
+
+
+def _null_case(name, measured, unit, reason):
+    return {"name": name, "measured": measured, "simulated": None, "unit": unit,
+            "error_pct": None, "cause": None, "extended": None, "error_after_pct": None,
+            "reason": reason}
+
+
+def multipass_case():
+    """Held-out pass-2 RRC per load: baseline (no memory) and soil-memory model."""
+    from .multipass import calibrate, predict_multipass, read_multipass, simulate_passes
+
+    rows = read_multipass(data_path("multipass_rrc_measured.csv"))
+    per_load = []
+    for w in sorted(set(rows["load_N"].tolist())):
+        out = (rows["load_N"] == w) & (rows["pass"] == 2)
+        sub = {k: v[~out] for k, v in rows.items()}
+        pred = {}
+        for memory in (False, True):
+            m = calibrate(sub, memory=memory)
+            sim, _ = simulate_passes(w, 2, diameter_m=m["diameter_m"], width_m=m["width_m"],
+                                     k=m["k_N_per_m_n_plus_2"], n=m["n_1"],
+                                     k_u=m.get("k_u_N_per_m3", 1e30), memory=memory)
+            pred[memory] = float(sim[1])
+        per_load.append({"load_N": w, "measured": float(rows["rrc_measured"][out][0]),
+                         "baseline": pred[False], "extended": pred[True]})
+    meas = np.array([p["measured"] for p in per_load])
+    base = np.array([p["baseline"] for p in per_load])
+    ext = np.array([p["extended"] for p in per_load])
+    pass3 = predict_multipass(rows, 3)["predictions"]
+    return {
+        "name": "multipass_rrc", "measured": float(meas.mean()), "simulated": float(base.mean()),
+        "unit": "1",
+        "error_pct": float(100 * np.mean(np.abs(base - meas)) / meas.mean()),
+        "cause": "the no-memory soil makes every pass like the first; the first pass compacts "
+                 "the soil and leaves a rut, so the second pass sinks less into fresh soil",
+        "extended": "Bekker soil with Wong's unloading-reloading line, rut depth carried from "
+                    "pass to pass (identify.diagnose.multipass)",
+        "error_after_pct": float(100 * np.mean(np.abs(ext - meas)) / meas.mean()),
+        "details": {"method": "pass 2 of each load held out in turn; models calibrated on the "
+                              "other five measured points; error = mean absolute error over "
+                              "the mean measured pass-2 RRC",
+                    "mae_baseline": float(np.mean(np.abs(base - meas))),
+                    "mae_extended": float(np.mean(np.abs(ext - meas))),
+                    "mae_reference_study_fe_sph_pass2": 0.031,
+                    "per_load": per_load, "pass3_predictions": pass3},
+    }
+
+
+def _lateral_data():
+    rows = printed_rows()
+    k_l = {(r.load, r.pressure): r.value_si for r in rows if r.symbol == "k_l"
+           and r.table == "6-12"}
+    k_s = {(r.load, r.pressure): r.value_si for r in rows if r.symbol == "k_l_tot_soil"}
+    keys = sorted(set(k_l) & set(k_s))
+    return keys, np.array([k_l[k] for k in keys]), np.array([k_s[k] for k in keys])
+
+
+def lateral_on_soil_case():
+    """Series soil spring versus a parallel soil path and a stiffened tread path."""
+    keys, k_l, k_tot = _lateral_data()
+    # Series spring: k = k_l k_s/(k_l + k_s) < k_l for every k_s > 0; its best fit is
+    # k_s -> infinity, i.e. k = k_l (the supremum).
+    err_series = float(100 * np.mean(np.abs(k_l - k_tot) / k_tot))
+    n = len(keys)
+
+    def loo(predict):
+        errs = []
+        for i in range(n):
+            keep = np.arange(n) != i
+            errs.append(abs(predict(keep, i) - k_tot[i]) / k_tot[i])
+        return float(100 * np.mean(errs))
+
+    # Parallel path: k = k_l + k_p (one constant k_p, least squares = mean difference).
+    err_par = loo(lambda keep, i: k_l[i] + np.mean((k_tot - k_l)[keep]))
+    # Stiffened tread path: k = lambda k_l (least squares through the origin).
+    err_prop = loo(lambda keep, i: k_l[i] * np.sum(k_tot[keep] * k_l[keep]) /
+                   np.sum(k_l[keep] ** 2))
+    k_p = float(np.mean(k_tot - k_l))
+    lam = float(np.sum(k_tot * k_l) / np.sum(k_l ** 2))
+    best = "parallel" if err_par <= err_prop else "proportional"
+    ext = (f"parallel soil path k = k_l + k_p, k_p = {k_p / 1e3:.1f} kN/m (lateral soil "
+           "resistance on the sunk lugs and sidewall)" if best == "parallel" else
+           f"stiffened tread path k = lambda k_l, lambda = {lam:.3f} (contact patch grows, "
+           "lugs interlock with the soil)")
+    return {
+        "name": "lateral_stiffness_on_soil", "measured": float(np.mean(k_tot)),
+        "simulated": float(np.mean(k_l)), "unit": "N/m",
+        "error_pct": err_series,
+        "cause": "a soil spring in series (1/k_tot = 1/k_l + 1/k_s) can only lower the lateral "
+                 "stiffness, yet the study's total on clayey loam exceeds the rigid-ground "
+                 f"value at all {n} conditions (by {100 * np.min(k_tot / k_l - 1):.0f}-"
+                 f"{100 * np.max(k_tot / k_l - 1):.0f} %): the soil adds a parallel path",
+        "extended": ext,
+        "error_after_pct": min(err_par, err_prop),
+        "details": {"measured_is": "the study's SPH-soil result (Table 6-13); the rigid-ground "
+                                   "k_l is the study's Table 6-12",
+                    "series_best_fit": "k_s -> infinity, k = k_l",
+                    "loo_error_pct": {"parallel": err_par, "proportional": err_prop},
+                    "k_p_N_per_m": k_p, "lambda_1": lam,
+                    "conditions": [{"load_N": k[0], "pressure_Pa": k[1], "k_l_N_per_m": a,
+                                    "k_tot_soil_N_per_m": b}
+                                   for k, a, b in zip(keys, k_l.tolist(), k_tot.tolist())]},
+    }
+
+
+def validation_cases() -> dict:
+    """All cases of the validation report (``{"cases": [...]}``)."""
+    tire = _measured_tire()
+    soil = _soil_targets()
+    cases = [
+        _null_case("vertical_stiffness", tire["vertical stiffness"][0], "N/m", _FE),
+        _null_case("lateral_stiffness", tire["lateral stiffness"][0], "N/m", _FE),
+        _null_case("longitudinal_stiffness", tire["longitudinal stiffness"][0], "N/m", _FE),
+        _null_case("clayey_loam_sinkage_80kPa", soil["plate sinkage at 80 kPa"] / 1e3, "m", _SPH),
+        _null_case("clayey_loam_friction_angle", soil["angle of internal shearing resistance"],
+                   "deg", _SPH),
+        _null_case("soil_stress_200mm", soil["stress_200mm_kPa"] * 1e3, "Pa",
+                   "needs the FE tire rolling on SPH soil (fe_backend); no simulated result "
+                   "is stored yet"),
+        multipass_case(),
+        lateral_on_soil_case(),
+    ]
+    return {"cases": cases}
+
+
+def write_report(report: dict, folder) -> Path:
+    """Write ``validation.md`` (a table per case) and ``validation.json`` under ``folder``;
+    with matplotlib installed, also ``lateral_stiffness_on_soil.png`` and
+    ``multipass_rrc.png``. Returns the Markdown path."""
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "validation.json").write_text(json.dumps(report, indent=2))
+    lines = ["# Validation against the reference study's measurements", "",
+             "| case | measured | simulated | unit | error % | cause | extended | error after % |",
+             "|---|---|---|---|---|---|---|---|"]
+
+    def cell(v):
+        if v is None:
+            return "-"
+        return f"{v:.4g}" if isinstance(v, float) else str(v)
+
+    for c in report["cases"]:
+        cause = c["cause"] if c["cause"] else f"not simulated: {c.get('reason', '')}"
+        lines.append("| " + " | ".join([c["name"], cell(c["measured"]), cell(c["simulated"]),
+                                         c["unit"], cell(c["error_pct"]), cause,
+                                         cell(c["extended"]), cell(c["error_after_pct"])])
+                     + " |")
+    by = {c["name"]: c for c in report["cases"]}
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        lines += ["", "(matplotlib not installed: no plots)"]
+    else:
+        if {"lateral_stiffness_on_soil", "multipass_rrc"} <= set(by):
+            det = by["lateral_stiffness_on_soil"]["details"]["conditions"]
+            fig, ax = plt.subplots(figsize=(5, 4))
+            ax.plot([d["k_l_N_per_m"] / 1e3 for d in det],
+                    [d["k_tot_soil_N_per_m"] / 1e3 for d in det], "o", label="study, on soil")
+            lim = [150, 600]
+            ax.plot(lim, lim, "k--", label="series spring bound k_tot <= k_l")
+            ax.set_xlabel("k_l rigid ground (kN/m)")
+            ax.set_ylabel("k_l,tot on soil (kN/m)")
+            ax.legend()
+            fig.savefig(folder / "lateral_stiffness_on_soil.png", dpi=100)
+            plt.close(fig)
+            mp = by["multipass_rrc"]["details"]["per_load"]
+            fig, ax = plt.subplots(figsize=(5, 4))
+            w = [p["load_N"] for p in mp]
+            for key, mark in (("measured", "ko"), ("baseline", "s"), ("extended", "^")):
+                ax.plot(w, [p[key] for p in mp], mark, label=key)
+            ax.set_xlabel("load (N)")
+            ax.set_ylabel("pass-2 RRC (1), each load held out")
+            ax.legend()
+            fig.savefig(folder / "multipass_rrc.png", dpi=100)
+            plt.close(fig)
+            lines += ["", "![lateral](lateral_stiffness_on_soil.png)",
+                      "![multipass](multipass_rrc.png)"]
+    path = folder / "validation.md"
+    path.write_text("\n".join(lines) + "\n")
+    return path
