@@ -14,7 +14,7 @@ Structures, Wiley, sec. 6.2 (central difference with lumped mass, box 6.1).
 
 from __future__ import annotations
 
-from .._jit import njit_parallel, prange
+from .._jit import njit_parallel, njit_serial, prange
 
 
 @njit_parallel
@@ -116,3 +116,49 @@ def power_of(f, v, mask):
             if mask[n, i]:
                 s += f[n, i] * v[n, i]
     return s
+
+
+@njit_serial
+def rigid_body_resultants(x, f_ext, f_int, f_con, nodes, c, out):
+    """Force and moment about ``c`` (m) of the node forces on the tied ``nodes``.
+
+    ``out`` (3, 6) (N, N m, out): rows external, internal (as ``-f_int``: the force the
+    elements exert), contact; columns force x, y, z then moment x, y, z.
+    """
+    for r in range(3):
+        for k in range(6):
+            out[r, k] = 0.0
+    for k in range(nodes.shape[0]):
+        n = nodes[k]
+        rx = x[n, 0] - c[0]
+        ry = x[n, 1] - c[1]
+        rz = x[n, 2] - c[2]
+        for r in range(3):
+            if r == 0:
+                fx, fy, fz = f_ext[n, 0], f_ext[n, 1], f_ext[n, 2]
+            elif r == 1:
+                fx, fy, fz = -f_int[n, 0], -f_int[n, 1], -f_int[n, 2]
+            else:
+                fx, fy, fz = f_con[n, 0], f_con[n, 1], f_con[n, 2]
+            out[r, 0] += fx
+            out[r, 1] += fy
+            out[r, 2] += fz
+            out[r, 3] += ry * fz - rz * fy
+            out[r, 4] += rz * fx - rx * fz
+            out[r, 5] += rx * fy - ry * fx
+
+
+@njit_serial
+def rigid_body_place(x, v, nodes, r0, R, c, vc, w):
+    """Tied nodes follow the body: ``x = c + R r0``, ``v = v_c + w x (R r0)``."""
+    for k in range(nodes.shape[0]):
+        n = nodes[k]
+        a0 = R[0, 0] * r0[k, 0] + R[0, 1] * r0[k, 1] + R[0, 2] * r0[k, 2]
+        a1 = R[1, 0] * r0[k, 0] + R[1, 1] * r0[k, 1] + R[1, 2] * r0[k, 2]
+        a2 = R[2, 0] * r0[k, 0] + R[2, 1] * r0[k, 1] + R[2, 2] * r0[k, 2]
+        x[n, 0] = c[0] + a0
+        x[n, 1] = c[1] + a1
+        x[n, 2] = c[2] + a2
+        v[n, 0] = vc[0] + w[1] * a2 - w[2] * a1
+        v[n, 1] = vc[1] + w[2] * a0 - w[0] * a2
+        v[n, 2] = vc[2] + w[0] * a1 - w[1] * a0

@@ -192,6 +192,46 @@ def mooney_rivlin_pk2(F, C10, C01, K, S):
     return W, J
 
 
+@njit_serial
+def _mooney_rivlin_scalar(f00, f01, f02, f10, f11, f12, f20, f21, f22, C10, C01, K):
+    """Scalar form of :func:`mooney_rivlin_pk2` (no allocation): returns the six components
+    ``S00, S11, S22, S01, S02, S12`` (Pa), the energy density ``W`` (J/m^3) and ``J``."""
+    c00 = f00 * f00 + f10 * f10 + f20 * f20
+    c11 = f01 * f01 + f11 * f11 + f21 * f21
+    c22 = f02 * f02 + f12 * f12 + f22 * f22
+    c01 = f00 * f01 + f10 * f11 + f20 * f21
+    c02 = f00 * f02 + f10 * f12 + f20 * f22
+    c12 = f01 * f02 + f11 * f12 + f21 * f22
+    J = (f00 * (f11 * f22 - f12 * f21) - f01 * (f10 * f22 - f12 * f20)
+         + f02 * (f10 * f21 - f11 * f20))
+    I1 = c00 + c11 + c22
+    trC2 = c00 * c00 + c11 * c11 + c22 * c22 + 2.0 * (c01 * c01 + c02 * c02 + c12 * c12)
+    I2 = 0.5 * (I1 * I1 - trC2)
+    detC = J * J
+    i00 = (c11 * c22 - c12 * c12) / detC
+    i11 = (c00 * c22 - c02 * c02) / detC
+    i22 = (c00 * c11 - c01 * c01) / detC
+    i01 = (c02 * c12 - c01 * c22) / detC
+    i02 = (c01 * c12 - c02 * c11) / detC
+    i12 = (c01 * c02 - c00 * c12) / detC
+    j23 = abs(J) ** (-2.0 / 3.0)
+    j43 = j23 * j23
+    a1 = 2.0 * C10 * j23
+    a2 = 2.0 * C01 * j43
+    vol = K * J * (J - 1.0)
+    # S = a1 (I - I1/3 C^-1) + a2 (I1 I - C - 2/3 I2 C^-1) + vol C^-1
+    d = a1 + a2 * I1
+    g = -a1 * I1 / 3.0 - a2 * 2.0 / 3.0 * I2 + vol
+    S00 = d - a2 * c00 + g * i00
+    S11 = d - a2 * c11 + g * i11
+    S22 = d - a2 * c22 + g * i22
+    S01 = -a2 * c01 + g * i01
+    S02 = -a2 * c02 + g * i02
+    S12 = -a2 * c12 + g * i12
+    W = C10 * (j23 * I1 - 3.0) + C01 * (j43 * I2 - 3.0) + 0.5 * K * (J - 1.0) ** 2
+    return S00, S11, S22, S01, S02, S12, W, J
+
+
 @njit_parallel
 def hex_forces(x, conn, B, vol0, gamma, mat, C10, C01, K, kappa_hg, fe, energy, jac):
     """Internal nodal forces of every hexahedron, per element (race-free: no scatter here).
@@ -213,47 +253,76 @@ def hex_forces(x, conn, B, vol0, gamma, mat, C10, C01, K, kappa_hg, fe, energy, 
         Volume ratio ``J = det F`` at the element centre (``<= 0`` means inversion).
     """
     for e in prange(conn.shape[0]):
-        F = np.zeros((3, 3))
-        S = np.empty((3, 3))
-        xe = np.empty((8, 3))
+        f00 = 0.0
+        f01 = 0.0
+        f02 = 0.0
+        f10 = 0.0
+        f11 = 0.0
+        f12 = 0.0
+        f20 = 0.0
+        f21 = 0.0
+        f22 = 0.0
         for a in range(8):
             n = conn[e, a]
-            for i in range(3):
-                xe[a, i] = x[n, i]
-        for a in range(8):
-            for i in range(3):
-                for j in range(3):
-                    F[i, j] += xe[a, i] * B[e, a, j]
+            x0 = x[n, 0]
+            x1 = x[n, 1]
+            x2 = x[n, 2]
+            b0 = B[e, a, 0]
+            b1 = B[e, a, 1]
+            b2 = B[e, a, 2]
+            f00 += x0 * b0
+            f01 += x0 * b1
+            f02 += x0 * b2
+            f10 += x1 * b0
+            f11 += x1 * b1
+            f12 += x1 * b2
+            f20 += x2 * b0
+            f21 += x2 * b1
+            f22 += x2 * b2
         m = mat[e]
-        W, J = mooney_rivlin_pk2(F, C10[m], C01[m], K[m], S)
+        S00, S11, S22, S01, S02, S12, W, J = _mooney_rivlin_scalar(
+            f00, f01, f02, f10, f11, f12, f20, f21, f22, C10[m], C01[m], K[m])
         jac[e] = J
         V = vol0[e]
-        # P = F S (first Piola-Kirchhoff); f_a = V0 P B_a
-        P = np.empty((3, 3))
-        for i in range(3):
-            for j in range(3):
-                P[i, j] = F[i, 0] * S[0, j] + F[i, 1] * S[1, j] + F[i, 2] * S[2, j]
+        # V0 P = V0 F S (first Piola-Kirchhoff times volume)
+        p00 = V * (f00 * S00 + f01 * S01 + f02 * S02)
+        p01 = V * (f00 * S01 + f01 * S11 + f02 * S12)
+        p02 = V * (f00 * S02 + f01 * S12 + f02 * S22)
+        p10 = V * (f10 * S00 + f11 * S01 + f12 * S02)
+        p11 = V * (f10 * S01 + f11 * S11 + f12 * S12)
+        p12 = V * (f10 * S02 + f11 * S12 + f12 * S22)
+        p20 = V * (f20 * S00 + f21 * S01 + f22 * S02)
+        p21 = V * (f20 * S01 + f21 * S11 + f22 * S12)
+        p22 = V * (f20 * S02 + f21 * S12 + f22 * S22)
         for a in range(8):
-            for i in range(3):
-                fe[e, a, i] = V * (P[i, 0] * B[e, a, 0] + P[i, 1] * B[e, a, 1]
-                                   + P[i, 2] * B[e, a, 2])
+            b0 = B[e, a, 0]
+            b1 = B[e, a, 1]
+            b2 = B[e, a, 2]
+            fe[e, a, 0] = p00 * b0 + p01 * b1 + p02 * b2
+            fe[e, a, 1] = p10 * b0 + p11 * b1 + p12 * b2
+            fe[e, a, 2] = p20 * b0 + p21 * b1 + p22 * b2
         ehg = 0.0
         k = kappa_hg[e]
-        for al in range(4):
-            q0 = 0.0
-            q1 = 0.0
-            q2 = 0.0
-            for a in range(8):
-                g = gamma[e, al, a]
-                q0 += xe[a, 0] * g
-                q1 += xe[a, 1] * g
-                q2 += xe[a, 2] * g
-            ehg += 0.5 * k * (q0 * q0 + q1 * q1 + q2 * q2)
-            for a in range(8):
-                g = gamma[e, al, a]
-                fe[e, a, 0] += k * q0 * g
-                fe[e, a, 1] += k * q1 * g
-                fe[e, a, 2] += k * q2 * g
+        if k > 0.0:
+            for al in range(4):
+                q0 = 0.0
+                q1 = 0.0
+                q2 = 0.0
+                for a in range(8):
+                    g = gamma[e, al, a]
+                    n = conn[e, a]
+                    q0 += x[n, 0] * g
+                    q1 += x[n, 1] * g
+                    q2 += x[n, 2] * g
+                ehg += 0.5 * k * (q0 * q0 + q1 * q1 + q2 * q2)
+                kq0 = k * q0
+                kq1 = k * q1
+                kq2 = k * q2
+                for a in range(8):
+                    g = gamma[e, al, a]
+                    fe[e, a, 0] += kq0 * g
+                    fe[e, a, 1] += kq1 * g
+                    fe[e, a, 2] += kq2 * g
         energy[e] = W * V + ehg
 
 

@@ -114,18 +114,25 @@ def tri_forces(x, conn, b, area0, mat, A, fe, energy):
         Stored membrane energy.
     """
     for e in prange(conn.shape[0]):
-        F = np.zeros((3, 2))
+        f00 = 0.0
+        f01 = 0.0
+        f10 = 0.0
+        f11 = 0.0
+        f20 = 0.0
+        f21 = 0.0
         for a in range(3):
             n = conn[e, a]
-            for i in range(3):
-                F[i, 0] += x[n, i] * b[e, a, 0]
-                F[i, 1] += x[n, i] * b[e, a, 1]
-        C11 = F[0, 0] * F[0, 0] + F[1, 0] * F[1, 0] + F[2, 0] * F[2, 0]
-        C22 = F[0, 1] * F[0, 1] + F[1, 1] * F[1, 1] + F[2, 1] * F[2, 1]
-        C12 = F[0, 0] * F[0, 1] + F[1, 0] * F[1, 1] + F[2, 0] * F[2, 1]
-        E1 = 0.5 * (C11 - 1.0)
-        E2 = 0.5 * (C22 - 1.0)
-        G12 = C12  # engineering shear strain 2 E12
+            b0 = b[e, a, 0]
+            b1 = b[e, a, 1]
+            f00 += x[n, 0] * b0
+            f01 += x[n, 0] * b1
+            f10 += x[n, 1] * b0
+            f11 += x[n, 1] * b1
+            f20 += x[n, 2] * b0
+            f21 += x[n, 2] * b1
+        E1 = 0.5 * (f00 * f00 + f10 * f10 + f20 * f20 - 1.0)
+        E2 = 0.5 * (f01 * f01 + f11 * f11 + f21 * f21 - 1.0)
+        G12 = f00 * f01 + f10 * f11 + f20 * f21  # engineering shear strain 2 E12
         m = mat[e]
         N1 = A[m, 0, 0] * E1 + A[m, 0, 1] * E2 + A[m, 0, 2] * G12
         N2 = A[m, 1, 0] * E1 + A[m, 1, 1] * E2 + A[m, 1, 2] * G12
@@ -133,10 +140,11 @@ def tri_forces(x, conn, b, area0, mat, A, fe, energy):
         a0 = area0[e]
         energy[e] = 0.5 * a0 * (N1 * E1 + N2 * E2 + N12 * G12)
         for a in range(3):
-            s0 = N1 * b[e, a, 0] + N12 * b[e, a, 1]
-            s1 = N12 * b[e, a, 0] + N2 * b[e, a, 1]
-            for i in range(3):
-                fe[e, a, i] = a0 * (F[i, 0] * s0 + F[i, 1] * s1)
+            s0 = a0 * (N1 * b[e, a, 0] + N12 * b[e, a, 1])
+            s1 = a0 * (N12 * b[e, a, 0] + N2 * b[e, a, 1])
+            fe[e, a, 0] = f00 * s0 + f01 * s1
+            fe[e, a, 1] = f10 * s0 + f11 * s1
+            fe[e, a, 2] = f20 * s0 + f21 * s1
 
 
 @njit_parallel

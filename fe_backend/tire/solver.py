@@ -310,7 +310,8 @@ class ExplicitSolver:
         self.body_R = np.eye(3)
         self.body_L = np.zeros(3)
         self.body_w = np.zeros(3)
-        self.body_r0 = r
+        self.body_r0 = np.ascontiguousarray(r)
+        self._body_res = np.zeros((3, 6))
         self.body_rot = np.zeros(3)  # accumulated rotation vector (small-angle sum), rad
         # the wheel centre (not the mass centre) is the point reported and loaded
         self.body_centre_offset0 = b.centre_m - c
@@ -318,16 +319,19 @@ class ExplicitSolver:
     def _body_step(self, dt: float) -> None:
         b = self.body
         nodes = b.nodes
-        r = self.x[nodes] - self.body_c
         t = self.t
-        ext = self.f_ext[nodes]
-        parts = {}
-        for name, f in (("ext", ext), ("int", -self.f_int[nodes]), ("con", self.f_con[nodes])):
-            parts[name] = (f.sum(axis=0), np.cross(r, f).sum(axis=0))
-        F_ext, M_ext = parts["ext"]
-        F_ext = F_ext + b.mass_kg * self.model.gravity_m_per_s2
-        M_ext = M_ext + np.cross(self.body_R @ self.body_centre_offset0,
-                                 b.mass_kg * self.model.gravity_m_per_s2)
+        res = self._body_res
+        fe_assemble.rigid_body_resultants(self.x, self.f_ext, self.f_int, self.f_con, nodes,
+                                          self.body_c, res)
+        parts = {"ext": (res[0, :3].copy(), res[0, 3:].copy()),
+                 "int": (res[1, :3].copy(), res[1, 3:].copy()),
+                 "con": (res[2, :3].copy(), res[2, 3:].copy())}
+        ext_F, ext_M = parts["ext"]
+        F_ext, M_ext = ext_F, ext_M
+        g = self.model.gravity_m_per_s2
+        if np.any(g):
+            F_ext = F_ext + b.mass_kg * g
+            M_ext = M_ext + np.cross(self.body_R @ self.body_centre_offset0, b.mass_kg * g)
         if b.load is not None:
             load = np.asarray(b.load(t), dtype=np.float64)
             arm = self.body_R @ self.body_centre_offset0
@@ -336,9 +340,7 @@ class ExplicitSolver:
         F = F_ext + parts["int"][0] + parts["con"][0]
         Mo = M_ext + parts["int"][1] + parts["con"][1]
         # force and moment the tire exerts on the rim (what a spindle dynamometer reads)
-        self.spindle_force = np.concatenate([parts["int"][0] + parts["con"][0] + ext.sum(0),
-                                             parts["int"][1] + parts["con"][1]
-                                             + np.cross(r, ext).sum(0)])
+        self.spindle_force = res.sum(axis=0)
         presc = (np.zeros(6) if b.prescribed_velocity is None
                  else np.asarray(b.prescribed_velocity(t + 0.5 * dt), dtype=np.float64))
         v_old, w_old = self.body_v.copy(), self.body_w.copy()
@@ -371,12 +373,11 @@ class ExplicitSolver:
         self._half -= 0.5 * dt * (parts["int"][0] @ v_new + parts["int"][1] @ w_new)
         self.body_v, self.body_w, self.body_L = v_new, w_new, L_new
         self.body_c = self.body_c + dt * v_new
-        dR = _rotation(dt * w_new)
-        self.body_R = dR @ self.body_R
-        self.body_rot = self.body_rot + dt * w_new
-        rr = self.body_r0 @ self.body_R.T
-        self.x[nodes] = self.body_c + rr
-        self.v[nodes] = v_new + np.cross(w_new, rr)
+        if np.any(w_new):
+            self.body_R = _rotation(dt * w_new) @ self.body_R
+            self.body_rot = self.body_rot + dt * w_new
+        fe_assemble.rigid_body_place(self.x, self.v, nodes, self.body_r0, self.body_R,
+                                     self.body_c, v_new, w_new)
         self._ke += 0.5 * self.body_mass * v_new @ v_new + 0.5 * w_new @ L_new
 
     def body_centre(self) -> np.ndarray:
