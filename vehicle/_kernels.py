@@ -84,6 +84,7 @@ N_VI = 4
 N_LINES = 3      # sample lines across the tread width on soil
 N_HALF = 10      # samples on each side of the contact centre along the tread
 N_PROFILE = 61   # samples of the rigid-wheel envelope on a profile
+NEWTON_JUMP = 2e-3  # (m) largest one-step change of the soil contact depth
 
 
 @njit_serial
@@ -121,8 +122,9 @@ def profile_height(prof, x0, dx, x):
 def grid_depth(grid, x0, y0, dx, x, y):
     """Rut depth (m, positive down) of the soil at (x, y): bilinear on the cell-centred grid
     (cell (i, j) centred at ``x0 + i dx, y0 + j dx``); 0 (virgin soil) outside."""
-    fx = (x - x0) / dx
-    fy = (y - y0) / dx
+    inv = 1.0 / dx
+    fx = (x - x0) * inv
+    fy = (y - y0) * inv
     nx, ny = grid.shape
     if fx < 0.0 or fy < 0.0 or fx > nx - 1 or fy > ny - 1:
         return 0.0
@@ -165,23 +167,28 @@ def janosi_factor(slip, length, K):
 
 @njit_serial
 def _soil_load(zw, e, R, xs, wgt, sdep, k_eq, n, k_u, out):
-    """Bekker load W (N), dW/dz, horizontal force H (N) on the front/back arcs, and contact
-    length (m) at contact depth ``zw``; samples at ``xs`` (m) with weights ``wgt`` (m^2) and
-    rut depths ``sdep``. Writes ``out[0:4]``."""
+    """Bekker load W (N), dW/dz, horizontal force H (N) on the front/back arcs, contact
+    length (m) and dH/dz at contact depth ``zw``; samples at ``xs`` (m) with weights ``wgt``
+    (m^2) and rut depths ``sdep``. Writes ``out[0:5]``."""
     W = 0.0
     dW = 0.0
     H = 0.0
+    dH = 0.0
     xmin = 1e9
     xmax = -1e9
     m = xs.shape[0]
+    inv_R = 1.0 / R
+    half_inv_R = 0.5 * inv_R
     for k in range(sdep.shape[0]):
         x = xs[k % m]
-        z = zw - x * x / (2.0 * R)
+        z = zw - x * x * half_inv_R
         p, dp = soil_pressure(z, sdep[k], k_eq, n, k_u)
         if p > 0.0:
-            W += p * wgt[k]
-            dW += dp * wgt[k]
-            H += p * wgt[k] * x / R
+            wk = wgt[k]
+            W += p * wk
+            dW += dp * wk
+            H += p * wk * x * inv_R
+            dH += dp * wk * x * inv_R
             if x < xmin:
                 xmin = x
             if x > xmax:
@@ -190,6 +197,7 @@ def _soil_load(zw, e, R, xs, wgt, sdep, k_eq, n, k_u, out):
     out[1] = dW
     out[2] = H
     out[3] = xmax - xmin if xmax >= xmin else 0.0
+    out[4] = dH
 
 
 @njit_serial
@@ -216,11 +224,11 @@ def tire_forces(xpos, xipos, xmat, cvel, subtree_com, xfrc, ctrl, wi, wc, tab_lo
     ch = vi[V_CHASSIS]
     com = subtree_com[ch]
     nw = wi.shape[0]
-    nlin = N_LINES * (2 * N_HALF + 1)
+    nlin = 2 * N_HALF + 1
     xs = np.empty(2 * N_HALF + 1)
     wgt = np.empty(nlin)
     sdep = np.empty(nlin)
-    res = np.empty(4)
+    res = np.empty(5)
     # ---- steering: Ackermann angles of the two front wheels from the single-track angle
     d = vc[C_STEER]
     Lw = vc[C_WHEELBASE]
@@ -335,38 +343,47 @@ def tire_forces(xpos, xipos, xmat, cvel, subtree_com, xfrc, ctrl, wi, wc, tab_lo
             lxn = math.sqrt(lx * lx + ly * ly)
             qx = lx / lxn
             qy = ly / lxn
-            for li in range(N_LINES):
-                yo = width * (li - 0.5 * (N_LINES - 1)) / N_LINES
-                for j in range(2 * N_HALF + 1):
-                    k = li * (2 * N_HALF + 1) + j
-                    wj = dxs if 0 < j < 2 * N_HALF else 0.5 * dxs
-                    wgt[k] = wj * width / N_LINES
+            # one line of samples along the tread; the rut depth at each is the mean over
+            # N_LINES points across the tread width
+            for j in range(2 * N_HALF + 1):
+                wgt[j] = (dxs if 0 < j < 2 * N_HALF else 0.5 * dxs) * width
+                acc_s = 0.0
+                for li in range(N_LINES):
+                    yo = width * (li - 0.5 * (N_LINES - 1)) / N_LINES
                     px = cx + xs[j] * hx + yo * qx
                     py = cy + xs[j] * hy + yo * qy
-                    sdep[k] = grid_depth(grid, tp[P_GX0], tp[P_GY0], tp[P_GDX], px, py)
-            # k_vr (e - z) = W(z): safeguarded Newton on the increasing g(z)
-            _soil_load(e, e, R, xs, wgt, sdep, k_eq, nexp, k_u, res)
-            hi = e
-            lo = e - res[0] / k_vr - 1e-6
-            z = ws[w, S_Z]
-            if z > hi or z < lo:
-                z = 0.5 * (lo + hi)
-            for it in range(40):
-                _soil_load(z, e, R, xs, wgt, sdep, k_eq, nexp, k_u, res)
-                g = res[0] - k_vr * (e - z)
-                if g > 0.0:
-                    hi = z
-                else:
-                    lo = z
-                if abs(g) < 1e-3 or hi - lo < 1e-10:
-                    break
-                zn = z - g / (res[1] + k_vr)
-                if zn <= lo or zn >= hi:
-                    zn = 0.5 * (lo + hi)
-                z = zn
+                    acc_s += grid_depth(grid, tp[P_GX0], tp[P_GY0], tp[P_GDX], px, py)
+                sdep[j] = acc_s / N_LINES
+            # k_vr (e - z) = W(z). One Newton step from the last step's depth, with W and H
+            # linearised about it (error O(dz^2), re-evaluated next step); a jump larger than
+            # NEWTON_JUMP (impact, lift-off) is solved fully by safeguarded Newton.
+            z = min(ws[w, S_Z], e)
             _soil_load(z, e, R, xs, wgt, sdep, k_eq, nexp, k_u, res)
-            Fz = res[0]
-            H = res[2]
+            g = res[0] - k_vr * (e - z)
+            dz = -g / (res[1] + k_vr)
+            if abs(dz) <= NEWTON_JUMP and res[0] > 0.0:
+                z += dz
+                Fz = res[0] + res[1] * dz
+                H = res[2] + res[4] * dz
+            else:
+                hi = e
+                lo = -1e9
+                for it in range(30):
+                    if g > 0.0:
+                        hi = z
+                    else:
+                        lo = z
+                    step = g / (res[1] + k_vr)
+                    if abs(step) < 1e-9 or it == 29:
+                        break  # res holds the values at z
+                    zn = z - step
+                    if zn >= hi or zn <= lo:
+                        zn = 0.5 * (lo + hi)
+                    z = zn
+                    _soil_load(z, e, R, xs, wgt, sdep, k_eq, nexp, k_u, res)
+                    g = res[0] - k_vr * (e - z)
+                Fz = res[0]
+                H = res[2]
             lc = res[3]
             defl = e - z
             sink = z
@@ -374,6 +391,7 @@ def tire_forces(xpos, xipos, xmat, cvel, subtree_com, xfrc, ctrl, wi, wc, tab_lo
             if tp[P_WRITE] > 0.0 and Fz > 0.0:
                 # rut memory: the soil under the tread is left at the tire's depth
                 gdx = tp[P_GDX]
+                inv_gdx = 1.0 / gdx
                 # spacing <= one cell, so every cell under the tread is reached
                 nlat = int(math.ceil(width / gdx)) + 1
                 gnx, gny = grid.shape
@@ -383,8 +401,8 @@ def tire_forces(xpos, xipos, xmat, cvel, subtree_com, xfrc, ctrl, wi, wc, tab_lo
                         xo = s3 * gdx
                         px = cx + xo * hx + yo * qx
                         py = cy + xo * hy + yo * qy
-                        gi = int(round((px - tp[P_GX0]) / gdx))
-                        gj = int(round((py - tp[P_GY0]) / gdx))
+                        gi = int(math.floor((px - tp[P_GX0]) * inv_gdx + 0.5))
+                        gj = int(math.floor((py - tp[P_GY0]) * inv_gdx + 0.5))
                         if 0 <= gi < gnx and 0 <= gj < gny:
                             zz = z - xo * xo / (2.0 * R)
                             if zz > grid[gi, gj]:
