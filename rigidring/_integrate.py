@@ -43,39 +43,68 @@ N_INPUT = 13
  OUT_KAPPA, OUT_ALPHA, OUT_DEFL) = range(14)
 N_OUTPUT = 14
 
-# ---- parameter layout
+# ---- parameter layout (derived values and reciprocals precomputed by rigidring.model.pack)
 (P_MA, P_MB, P_IAY, P_IBY, P_KBX, P_CBX, P_KBZ, P_CBZ, P_KBTH, P_CBTH, P_KC, P_CC, P_KCX,
  P_SIGX, P_R, P_RE, P_MUX, P_RRC, P_IBX, P_KBY, P_CBY, P_KBGA, P_CBGA, P_KCY, P_SIGY, P_KF,
- P_KM, P_MUY, P_G, P_VEPS, P_OMEPS, P_RLAT) = range(32)
-N_PARAM = 32
+ P_KM, P_MUY, P_G, P_VEPS, P_OMEPS, P_RLAT,
+ P_INV_MA, P_INV_MB, P_INV_IAY, P_INV_IBY, P_INV_IBX,
+ P_FREE_X, P_FREE_Z, P_FREE_TH, P_FREE_Y,
+ P_ROAD_X0, P_ROAD_INV_DX) = range(43)
+N_PARAM = 43
 
-# ---- flags: rim DOF free (1, driven by spindle force/torque) or prescribed (0, by acceleration)
+# rim DOF order of the free/prescribed flags
 F_X, F_Z, F_TH, F_Y = 0, 1, 2, 3
 N_FLAG = 4
+P_FREE = (P_FREE_X, P_FREE_Z, P_FREE_TH, P_FREE_Y)
+
+# rows of the road table (3, n): effective height (m), dw/dx (-), slope beta (rad)
+ROAD_W, ROAD_DW, ROAD_BETA = 0, 1, 2
 
 
 @njit_serial
-def road_at(x_m, x0_m, dx_m, table):
-    """Linear interpolation of a uniformly tabulated road quantity; constant beyond the ends."""
-    n = table.shape[0]
+def road_at(x_m, x0_m, inv_dx_per_m, row):
+    """Linear interpolation of a uniformly tabulated road quantity; constant beyond the ends.
+
+    ``row`` (1-D) holds the values at ``x0 + i / inv_dx``; an empty row is a flat road (0).
+    """
+    n = row.shape[0]
     if n == 0:
         return 0.0
-    s = (x_m - x0_m) / dx_m
+    s = (x_m - x0_m) * inv_dx_per_m
     if s <= 0.0:
-        return table[0]
+        return row[0]
     if s >= n - 1:
-        return table[n - 1]
+        return row[n - 1]
     i = int(s)
     f = s - i
-    return table[i] * (1.0 - f) + table[i + 1] * f
+    return row[i] * (1.0 - f) + row[i + 1] * f
 
 
 @njit_serial
-def _forces(x, u, p, road_x0, road_dx, road_w, road_dw, road_beta, out):
-    """Contact and sidewall forces; fills ``out`` (len 16), see the unpacking in ``rhs_kernel``.
+def evaluate(x, u, p, road, dxdt, y):
+    """Equations of motion and outputs of the rigid-ring tire at state ``x``, input ``u``.
 
-    out: 0 F_sx, 1 F_sz, 2 M_sth, 3 F_sy, 4 M_sga (sidewall on belt), 5 F_z, 6 F_xt (tread),
-    7 F_yt, 8 M_rr, 9 beta, 10 d, 11 du_x/dt, 12 du_y/dt, 13 v_roll, 14 F_y limit.
+    Fills ``dxdt`` (N_STATE) and, when ``y.shape[0] > 0``, the outputs ``y`` (N_OUTPUT). One
+    function without array-argument calls, so that the integrator's hot loop stays free of
+    reference-count traffic.
+
+    Sidewall forces on the belt (rim -> belt), e.g. ``F_sz = -k_bz (z_b - z_a) - c_bz (v_zb -
+    v_za)``, ``M_sgamma = -k_bgamma (gamma_b - gamma_a) - c_bgamma omega_xb``. Contact: road
+    ``w, dw/dx, beta`` under the belt centre plus the road inputs; deflection
+    ``d = w - (z_b - R)``, ``F_z`` unilateral; tread forces ``F_xt = k_cx u_x``,
+    ``F_yt = k_cy u_y`` saturated at ``mu F_z``. Belt (mass m_b, inertias I_by, I_bx), contact
+    force tilted by the road slope beta::
+
+        m_b  dv_xb/dt = F_sx + F_xt cos(beta) - F_z sin(beta)
+        m_b  dv_zb/dt = F_sz + F_xt sin(beta) + F_z cos(beta) - m_b g
+        I_by dom_b/dt = M_sth - R_e F_xt + M_rr
+        m_b  dv_yb/dt = F_sy + F_yt
+        I_bx domx_b/dt = M_sgamma + R F_yt
+
+    Rim: free DOFs ``m_a dv_a/dt = -F_s + F_spindle (- m_a g)``, ``I_ay dom_a/dt = -M_sth + T``;
+    prescribed DOFs take the input acceleration. Tread deflections follow
+    :func:`rigidring.contact.tread_deflection_rate` (rolling speed ``|v_xa|``) with the
+    saturation of :func:`rigidring.contact.saturated_tread_rate`, frozen while lifted.
     """
     # sidewall: rim -> belt (force on the belt)
     f_sx = -p[P_KBX] * (x[X_B] - x[X_A]) - p[P_CBX] * (x[VX_B] - x[VX_A])
@@ -84,11 +113,26 @@ def _forces(x, u, p, road_x0, road_dx, road_w, road_dw, road_beta, out):
     f_sy = -p[P_KBY] * (x[Y_B] - x[Y_A]) - p[P_CBY] * (x[VY_B] - x[VY_A])
     m_sga = -p[P_KBGA] * (x[GA_B] - u[IN_GAMMA]) - p[P_CBGA] * x[OMX_B]
 
-    # effective road under the belt centre
-    xc = x[X_B]
-    w = road_at(xc, road_x0, road_dx, road_w) + u[IN_W]
-    dw = road_at(xc, road_x0, road_dx, road_dw) * x[VX_B] + u[IN_WDOT]
-    beta = road_at(xc, road_x0, road_dx, road_beta) + u[IN_BETA]
+    # effective road under the belt centre (inline interpolation of the three rows)
+    w = u[IN_W]
+    dw = u[IN_WDOT]
+    beta = u[IN_BETA]
+    n = road.shape[1]
+    if n > 0:
+        s = (x[X_B] - p[P_ROAD_X0]) * p[P_ROAD_INV_DX]
+        if s <= 0.0:
+            i = 0
+            f = 0.0
+        elif s >= n - 1:
+            i = n - 2 if n > 1 else 0
+            f = 1.0 if n > 1 else 0.0
+        else:
+            i = int(s)
+            f = s - i
+        j = i + 1 if n > 1 else i
+        w += road[ROAD_W, i] * (1.0 - f) + road[ROAD_W, j] * f
+        dw += (road[ROAD_DW, i] * (1.0 - f) + road[ROAD_DW, j] * f) * x[VX_B]
+        beta += road[ROAD_BETA, i] * (1.0 - f) + road[ROAD_BETA, j] * f
 
     # residual vertical spring (+ soil in series)
     d = w - (x[Z_B] - p[P_R])
@@ -104,7 +148,9 @@ def _forces(x, u, p, road_x0, road_dx, road_w, road_dw, road_beta, out):
         v_sx = x[VX_B] - p[P_RE] * x[OM_B]
         du_x = tread_deflection_rate(x[U_X], v_sx, v_roll, p[P_SIGX])
         du_x = saturated_tread_rate(x[U_X], du_x, p[P_KCX], fx_lim)
-        v_sy = x[VY_B] + p[P_RLAT] * x[OMX_B] - x[VX_A] * math.tan(u[IN_PSI])
+        v_sy = x[VY_B] + p[P_RLAT] * x[OMX_B]
+        if u[IN_PSI] != 0.0:
+            v_sy -= x[VX_A] * math.tan(u[IN_PSI])
         du_y = tread_deflection_rate(x[U_Y], v_sy, v_roll, p[P_SIGY])
         du_y = saturated_tread_rate(x[U_Y], du_y, p[P_KCY], fy_lim)
     else:
@@ -115,50 +161,6 @@ def _forces(x, u, p, road_x0, road_dx, road_w, road_dw, road_beta, out):
     # belt spin oscillations at standstill are not damped by its regularisation
     m_rr = rolling_resistance_moment(p[P_RRC], fz, p[P_RE], x[VX_A] / p[P_RE], p[P_OMEPS])
 
-    out[0] = f_sx
-    out[1] = f_sz
-    out[2] = m_sth
-    out[3] = f_sy
-    out[4] = m_sga
-    out[5] = fz
-    out[6] = fxt
-    out[7] = fyt
-    out[8] = m_rr
-    out[9] = beta
-    out[10] = d
-    out[11] = du_x
-    out[12] = du_y
-    out[13] = v_roll
-    out[14] = fy_lim
-
-
-@njit_serial
-def rhs_kernel(x, u, p, flags, road_x0, road_dx, road_w, road_dw, road_beta, work, dxdt):
-    """Equations of motion ``dx/dt = f(x, u)`` of the rigid-ring tire (autonomous in t).
-
-    Belt (mass m_b, inertias I_by, I_bx), with the contact force tilted by the road slope beta::
-
-        m_b  dv_xb/dt = F_sx + F_xt cos(beta) - F_z sin(beta)
-        m_b  dv_zb/dt = F_sz + F_xt sin(beta) + F_z cos(beta) - m_b g
-        I_by dom_b/dt = M_sth - R_e F_xt + M_rr
-        m_b  dv_yb/dt = F_sy + F_yt
-        I_bx domx_b/dt = M_sgamma + R F_yt
-
-    Rim: free DOFs ``m_a dv_a/dt = -F_s + F_spindle (- m_a g)``, ``I_ay dom_a/dt = -M_sth + T``;
-    prescribed DOFs take the input acceleration. Tread deflections follow
-    :func:`rigidring.contact.tread_deflection_rate` with saturation.
-    """
-    _forces(x, u, p, road_x0, road_dx, road_w, road_dw, road_beta, work)
-    f_sx = work[0]
-    f_sz = work[1]
-    m_sth = work[2]
-    f_sy = work[3]
-    m_sga = work[4]
-    fz = work[5]
-    fxt = work[6]
-    fyt = work[7]
-    m_rr = work[8]
-    beta = work[9]
     if beta == 0.0:
         cb = 1.0
         sb = 0.0
@@ -166,60 +168,66 @@ def rhs_kernel(x, u, p, flags, road_x0, road_dx, road_w, road_dw, road_beta, wor
         cb = math.cos(beta)
         sb = math.sin(beta)
     g = p[P_G]
-
-    for i in range(9):
-        dxdt[i] = x[9 + i]
+    for k in range(9):
+        dxdt[k] = x[9 + k]
     # belt
-    dxdt[VX_B] = (f_sx + fxt * cb - fz * sb) / p[P_MB]
-    dxdt[VZ_B] = (f_sz + fxt * sb + fz * cb) / p[P_MB] - g
-    dxdt[OM_B] = (m_sth - p[P_RE] * fxt + m_rr) / p[P_IBY]
-    dxdt[VY_B] = (f_sy + fyt) / p[P_MB]
-    dxdt[OMX_B] = (m_sga + p[P_RLAT] * fyt) / p[P_IBX]
-    # rim
-    if flags[F_X] != 0:
-        dxdt[VX_A] = (-f_sx + u[IN_FXA]) / p[P_MA]
+    dxdt[VX_B] = (f_sx + fxt * cb - fz * sb) * p[P_INV_MB]
+    dxdt[VZ_B] = (f_sz + fxt * sb + fz * cb) * p[P_INV_MB] - g
+    dxdt[OM_B] = (m_sth - p[P_RE] * fxt + m_rr) * p[P_INV_IBY]
+    dxdt[VY_B] = (f_sy + fyt) * p[P_INV_MB]
+    dxdt[OMX_B] = (m_sga + p[P_RLAT] * fyt) * p[P_INV_IBX]
+    # rim: free (spindle force / torque) or prescribed (input acceleration)
+    if p[P_FREE_X] != 0.0:
+        dxdt[VX_A] = (-f_sx + u[IN_FXA]) * p[P_INV_MA]
     else:
         dxdt[VX_A] = u[IN_AXA]
-    if flags[F_Z] != 0:
-        dxdt[VZ_A] = (-f_sz + u[IN_FZA]) / p[P_MA] - g
+    if p[P_FREE_Z] != 0.0:
+        dxdt[VZ_A] = (-f_sz + u[IN_FZA]) * p[P_INV_MA] - g
     else:
         dxdt[VZ_A] = u[IN_AZA]
-    if flags[F_TH] != 0:
-        dxdt[OM_A] = (-m_sth + u[IN_TA]) / p[P_IAY]
+    if p[P_FREE_TH] != 0.0:
+        dxdt[OM_A] = (-m_sth + u[IN_TA]) * p[P_INV_IAY]
     else:
         dxdt[OM_A] = u[IN_ALA]
-    if flags[F_Y] != 0:
-        dxdt[VY_A] = (-f_sy + u[IN_FYA]) / p[P_MA]
+    if p[P_FREE_Y] != 0.0:
+        dxdt[VY_A] = (-f_sy + u[IN_FYA]) * p[P_INV_MA]
     else:
         dxdt[VY_A] = u[IN_AYA]
-    dxdt[U_X] = work[11]
-    dxdt[U_Y] = work[12]
+    dxdt[U_X] = du_x
+    dxdt[U_Y] = du_y
 
-
-@njit_serial
-def outputs_kernel(x, u, p, flags, road_x0, road_dx, road_w, road_dw, road_beta, work, y):
-    """Outputs: contact forces and moments, axle (spindle) loads, wheel speeds, slips.
-
-    Axle loads are the forces the tire exerts on the rim (minus the sidewall force on the belt).
-    """
-    _forces(x, u, p, road_x0, road_dx, road_w, road_dw, road_beta, work)
-    y[OUT_FX] = work[6]
-    y[OUT_FY] = work[7]
-    y[OUT_FZ] = work[5]
-    y[OUT_MZ] = aligning_moment(p[P_KM], x[U_Y] / p[P_SIGY], work[5], work[14], p[P_KF])
-    y[OUT_MRR] = work[8]
-    y[OUT_FAX] = -work[0]
-    y[OUT_FAZ] = -work[1]
-    y[OUT_FAY] = -work[3]
-    y[OUT_TA] = -work[2]
+    if y.shape[0] == 0:
+        return
+    # outputs; axle loads are the forces the tire exerts on the rim
+    y[OUT_FX] = fxt
+    y[OUT_FY] = fyt
+    y[OUT_FZ] = fz
+    y[OUT_MZ] = aligning_moment(p[P_KM], x[U_Y] / p[P_SIGY], fz, fy_lim, p[P_KF])
+    y[OUT_MRR] = m_rr
+    y[OUT_FAX] = -f_sx
+    y[OUT_FAZ] = -f_sz
+    y[OUT_FAY] = -f_sy
+    y[OUT_TA] = -m_sth
     y[OUT_OMA] = x[OM_A]
     y[OUT_OMB] = x[OM_B]
-    den = abs(x[VX_A])
+    den = v_roll
     if den < p[P_VEPS]:
         den = p[P_VEPS]
     y[OUT_KAPPA] = (x[OM_A] * p[P_RE] - x[VX_A]) / den
     y[OUT_ALPHA] = x[U_Y] / p[P_SIGY]
-    y[OUT_DEFL] = work[10]
+    y[OUT_DEFL] = d
+
+
+@njit_serial
+def rhs_kernel(x, u, p, road, dxdt):
+    """``dx/dt = f(x, u)`` (see :func:`evaluate`); the model is autonomous in t."""
+    evaluate(x, u, p, road, dxdt, np.empty(0))
+
+
+@njit_serial
+def outputs_kernel(x, u, p, road, y):
+    """Outputs ``y = g(x, u)`` (see :func:`evaluate`)."""
+    evaluate(x, u, p, road, np.empty(N_STATE), y)
 
 
 @njit_serial
@@ -246,12 +254,11 @@ def input_at(t, u_t0, u_dt, u_table, out):
 
 
 @njit_serial
-def integrate_rk4(x0, t0, dt, n_steps, stride, p, flags, road_x0, road_dx, road_w, road_dw,
-                  road_beta, u_t0, u_dt, u_table, x_out, y_out):
+def integrate_rk4(x0, t0, dt, n_steps, stride, p, road, u_t0, u_dt, u_table, x_out, y_out):
     """Fixed-step RK4 from ``x0`` at ``t0``; stores state and outputs every ``stride`` steps.
 
     ``x_out`` has shape ``(n_steps // stride + 1, N_STATE)``, ``y_out`` ``(..., N_OUTPUT)``;
-    row 0 is the initial state. Inputs are sampled at the RK4 stage times.
+    row 0 is the initial state. Inputs are sampled at the RK4 stage times (once, if constant).
     """
     n = x0.shape[0]
     x = x0.copy()
@@ -260,35 +267,44 @@ def integrate_rk4(x0, t0, dt, n_steps, stride, p, flags, road_x0, road_dx, road_
     k3 = np.empty(n)
     k4 = np.empty(n)
     xt = np.empty(n)
-    work = np.empty(16)
     u = np.empty(u_table.shape[1])
     y = np.empty(N_OUTPUT)
+    no_y = np.empty(0)
+    varying = u_table.shape[0] > 1
     input_at(t0, u_t0, u_dt, u_table, u)
-    outputs_kernel(x, u, p, flags, road_x0, road_dx, road_w, road_dw, road_beta, work, y)
-    x_out[0, :] = x
-    y_out[0, :] = y
+    evaluate(x, u, p, road, k1, y)
+    for i in range(n):
+        x_out[0, i] = x[i]
+    for i in range(N_OUTPUT):
+        y_out[0, i] = y[i]
     row = 1
     h2 = 0.5 * dt
+    h6 = dt / 6.0
     for step in range(n_steps):
         t = t0 + step * dt
-        input_at(t, u_t0, u_dt, u_table, u)
-        rhs_kernel(x, u, p, flags, road_x0, road_dx, road_w, road_dw, road_beta, work, k1)
+        if varying:
+            input_at(t, u_t0, u_dt, u_table, u)
+        evaluate(x, u, p, road, k1, no_y)
         for i in range(n):
             xt[i] = x[i] + h2 * k1[i]
-        input_at(t + h2, u_t0, u_dt, u_table, u)
-        rhs_kernel(xt, u, p, flags, road_x0, road_dx, road_w, road_dw, road_beta, work, k2)
+        if varying:
+            input_at(t + h2, u_t0, u_dt, u_table, u)
+        evaluate(xt, u, p, road, k2, no_y)
         for i in range(n):
             xt[i] = x[i] + h2 * k2[i]
-        rhs_kernel(xt, u, p, flags, road_x0, road_dx, road_w, road_dw, road_beta, work, k3)
+        evaluate(xt, u, p, road, k3, no_y)
         for i in range(n):
             xt[i] = x[i] + dt * k3[i]
-        input_at(t + dt, u_t0, u_dt, u_table, u)
-        rhs_kernel(xt, u, p, flags, road_x0, road_dx, road_w, road_dw, road_beta, work, k4)
+        if varying:
+            input_at(t + dt, u_t0, u_dt, u_table, u)
+        evaluate(xt, u, p, road, k4, no_y)
         for i in range(n):
-            x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+            x[i] += h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
         if (step + 1) % stride == 0:
-            outputs_kernel(x, u, p, flags, road_x0, road_dx, road_w, road_dw, road_beta, work, y)
-            x_out[row, :] = x
-            y_out[row, :] = y
+            evaluate(x, u, p, road, k1, y)
+            for i in range(n):
+                x_out[row, i] = x[i]
+            for i in range(N_OUTPUT):
+                y_out[row, i] = y[i]
             row += 1
     return row

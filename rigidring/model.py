@@ -166,6 +166,12 @@ def pack(params: TireParams, *, gravity_m_per_s2: float = 9.81, v_eps_m_per_s: f
     p[K.P_VEPS] = v_eps_m_per_s
     p[K.P_OMEPS] = omega_eps_rad_per_s
     p[K.P_RLAT] = op.R
+    p[K.P_INV_MA] = 1.0 / ip.m_a
+    p[K.P_INV_MB] = 1.0 / ip.m_b
+    p[K.P_INV_IAY] = 1.0 / ip.I_ay
+    p[K.P_INV_IBY] = 1.0 / ip.I_by
+    p[K.P_INV_IBX] = 1.0 / op.I_bx
+    p[K.P_ROAD_INV_DX] = 1.0
     return p
 
 
@@ -261,6 +267,8 @@ class RigidRingModel:
         self.flags = _rim_flags(rim)
         self.p = pack(params, gravity_m_per_s2=gravity_m_per_s2, v_eps_m_per_s=v_eps_m_per_s,
                       omega_eps_rad_per_s=omega_eps_rad_per_s)
+        for k, f in zip(K.P_FREE, self.flags):
+            self.p[k] = float(f)
         if road is None:
             eff = EffectiveRoad(0.0, 1.0, np.zeros(0), np.zeros(0), np.zeros(0))
         elif isinstance(road, RoadProfile):
@@ -271,9 +279,9 @@ class RigidRingModel:
         else:
             raise ModelError(f"road: expected RoadProfile, EffectiveRoad or None, got {road!r}")
         self.road = eff
-        self._road_args = (float(eff.x0_m), float(eff.dx_m), np.ascontiguousarray(eff.w_m),
-                           np.ascontiguousarray(eff.dw_dx_1), np.ascontiguousarray(eff.beta_rad))
-        self._work = np.empty(16)
+        self.road_table = np.ascontiguousarray(np.vstack([eff.w_m, eff.dw_dx_1, eff.beta_rad]))
+        self.p[K.P_ROAD_X0] = float(eff.x0_m)
+        self.p[K.P_ROAD_INV_DX] = 1.0 / float(eff.dx_m)
 
     # ---- derived quantities
     @property
@@ -297,15 +305,13 @@ class RigidRingModel:
     def rhs(self, t: float, x: np.ndarray, u: np.ndarray) -> np.ndarray:
         """``dx/dt`` at state ``x`` and input ``u`` (the model is autonomous: ``t`` unused)."""
         dxdt = np.empty(K.N_STATE)
-        K.rhs_kernel(_as_state(x), _as_input(u), self.p, self.flags, *self._road_args,
-                     self._work, dxdt)
+        K.rhs_kernel(_as_state(x), _as_input(u), self.p, self.road_table, dxdt)
         return dxdt
 
     def output(self, t: float, x: np.ndarray, u: np.ndarray) -> np.ndarray:
         """Output vector (``OUTPUTS``) at state ``x`` and input ``u``."""
         y = np.empty(K.N_OUTPUT)
-        K.outputs_kernel(_as_state(x), _as_input(u), self.p, self.flags, *self._road_args,
-                         self._work, y)
+        K.outputs_kernel(_as_state(x), _as_input(u), self.p, self.road_table, y)
         return y
 
     def energy(self, x: np.ndarray, u: np.ndarray | None = None) -> float:
@@ -329,7 +335,7 @@ class RigidRingModel:
                      + p[K.P_KBY] * (x[K.Y_B] - x[K.Y_A]) ** 2
                      + p[K.P_KBGA] * (x[K.GA_B] - u[K.IN_GAMMA]) ** 2
                      + p[K.P_KCX] * x[K.U_X] ** 2 + p[K.P_KCY] * x[K.U_Y] ** 2)
-        w = K.road_at(x[K.X_B], *self._road_args[:2], self._road_args[2])
+        w = K.road_at(x[K.X_B], p[K.P_ROAD_X0], p[K.P_ROAD_INV_DX], self.road_table[K.ROAD_W])
         d = w - (x[K.Z_B] - p[K.P_R])
         if d > 0:
             pot += 0.5 * p[K.P_KC] * d * d
@@ -432,7 +438,7 @@ class RigidRingModel:
             n_out = n_steps // stride + 1
             xs = np.empty((n_out, K.N_STATE))
             ys = np.empty((n_out, K.N_OUTPUT))
-            K.integrate_rk4(x0, 0.0, dt_s, n_steps, stride, self.p, self.flags, *self._road_args,
+            K.integrate_rk4(x0, 0.0, dt_s, n_steps, stride, self.p, self.road_table,
                             u_t0, u_dt, u_table, xs, ys)
             t = dt_s * stride * np.arange(n_out)
             return Simulation(t, xs, ys, "rk4", dt_s)
@@ -441,13 +447,12 @@ class RigidRingModel:
 
             t_eval = dt_s * stride * np.arange(n_steps // stride + 1)
             u_buf = np.empty(K.N_INPUT)
-            work = np.empty(16)
-            p, flags, road = self.p, self.flags, self._road_args
+            p, road = self.p, self.road_table
 
             def fun(t, x):
                 K.input_at(t, u_t0, u_dt, u_table, u_buf)
                 dxdt = np.empty(K.N_STATE)
-                K.rhs_kernel(x, u_buf, p, flags, *road, work, dxdt)
+                K.rhs_kernel(x, u_buf, p, road, dxdt)
                 return dxdt
 
             sol = solve_ivp(fun, (0.0, t_eval[-1]), x0, method="DOP853", t_eval=t_eval,
@@ -459,7 +464,7 @@ class RigidRingModel:
             ys = np.empty((xs.shape[0], K.N_OUTPUT))
             for i, t in enumerate(sol.t):
                 K.input_at(t, u_t0, u_dt, u_table, u_buf)
-                K.outputs_kernel(xs[i], u_buf, p, flags, *road, work, ys[i])
+                K.outputs_kernel(xs[i], u_buf, p, road, ys[i])
             return Simulation(sol.t, xs, ys, "solve_ivp", None, {"nfev": int(sol.nfev)})
         raise ModelError(f"method: expected 'rk4' or 'solve_ivp', got {method!r}")
 
