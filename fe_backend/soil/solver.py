@@ -155,6 +155,9 @@ class SPHSolver:
         self.dvdt = np.zeros((self.n, 3))
         self.grad_v = np.zeros((self.n, 9))
         self.a_wall = np.zeros((self.n, 3))
+        #: rigid tools (objects with ``apply(solver)`` and ``advance(dt)``, e.g.
+        #: :class:`fe_backend.soil.tools.CircularPlate`), applied after the pair forces
+        self.tools = []
         self._rebuild()
 
     # ---- state -------------------------------------------------------------------------
@@ -243,6 +246,8 @@ class SPHSolver:
         n = self.n
         c_d = self.settings.damping if damping is None else float(damping)
         self.compute_forces()
+        for tool in self.tools:
+            tool.apply(self)
         # wall impulse in serial order (deterministic across thread counts)
         self.wall_impulse += self.dt * (self.m[:n, None] * self.a_wall).sum(axis=0)
         ki.kick(n, self.v, self.dvdt, self.gravity, c_d, self.dt)
@@ -251,6 +256,8 @@ class SPHSolver:
                          self.card.shear_modulus, self.alpha_phi, self.alpha_psi, self.k_c,
                          1 if self.settings.plastic else 0, self.yielded)
         ki.drift(n, self.x, self.v, self.rho, self.drho, self.dt)
+        for tool in self.tools:
+            tool.advance(self.dt)
         self.t += self.dt
         self.steps += 1
 

@@ -1,0 +1,41 @@
+"""Virtual pressure-sinkage test (bevameter) on an elastic soil.
+
+Linear elasticity makes the plate pressure proportional to sinkage, so Bekker's exponent
+fitted to the record is n = 1. The stiffness is of the order of Sneddon's (1965) rigid
+circular punch on an elastic half-space, p / z = 2 a E / ((1 - nu^2) pi a^2); a finite bed
+on a rigid floor is stiffer, the penalty contact and a coarse plate edge are softer.
+"""
+
+import math
+
+import numpy as np
+
+from identify.soil import bekker_fit
+
+from fe_backend.soil.materials import SoilCard
+from fe_backend.soil.rigs import PressureSinkageRig
+
+
+def test_elastic_bed_gives_bekker_n_one_and_sneddon_order_stiffness(tmp_path):
+    """Given an elastic LETE-like card (K 17 MPa, G 7 MPa) in a 0.6 m box 0.4 m deep, when
+    the 150 mm plate is pushed to 60 kPa, then the fitted Bekker n is 1 within 0.05 and
+    p / z is within 25 % of Sneddon's half-space punch stiffness; the record round-trips."""
+    card = SoilCard(1440.0, 17e6, 7e6, 1.3e3, math.radians(31.1), name="lete_elastic")
+    rig = PressureSinkageRig(card, box_width=0.6, box_depth=0.4, spacing=0.05,
+                             max_pressure=60e3, settle_time=0.03, plate_speed=0.02,
+                             settings={"plastic": False})
+    rec = rig.run()
+    z, p = rec.columns["sinkage"], rec.columns["pressure"]
+    assert p[-1] >= 60e3 and np.all(np.diff(p[p > 5e3]) > 0)
+    sel = p > 5e3
+    fit = bekker_fit([(0.15, z[sel], p[sel])])
+    assert abs(fit.n - 1.0) < 0.05, fit
+    slope = np.polyfit(z[sel], p[sel], 1)[0]
+    a = 0.15
+    sneddon = 2 * a * card.young_modulus / (1 - card.poisson_ratio ** 2) / (math.pi * a * a)
+    assert 0.75 < slope / sneddon < 1.25, slope / sneddon
+    from rigidring.records import read_record, write_record
+    csv_path, _ = write_record(tmp_path / "ps.csv", rec)
+    back = read_record(csv_path)
+    np.testing.assert_allclose(back.columns["pressure"], p)
+    assert back.rig["plate_radius_m"] == 0.15
