@@ -84,7 +84,6 @@ N_VI = 4
 N_LINES = 3      # sample lines across the tread width on soil
 N_HALF = 10      # samples on each side of the contact centre along the tread
 N_PROFILE = 61   # samples of the rigid-wheel envelope on a profile
-NEWTON_JUMP = 2e-3  # (m) largest one-step change of the soil contact depth
 
 
 @njit_serial
@@ -354,36 +353,29 @@ def tire_forces(xpos, xipos, xmat, cvel, subtree_com, xfrc, ctrl, wi, wc, tab_lo
                     py = cy + xs[j] * hy + yo * qy
                     acc_s += grid_depth(grid, tp[P_GX0], tp[P_GY0], tp[P_GDX], px, py)
                 sdep[j] = acc_s / N_LINES
-            # k_vr (e - z) = W(z). One Newton step from the last step's depth, with W and H
-            # linearised about it (error O(dz^2), re-evaluated next step); a jump larger than
-            # NEWTON_JUMP (impact, lift-off) is solved fully by safeguarded Newton.
+            # k_vr (e - z) = W(z): Newton on the increasing g(z) from the last step's depth,
+            # safeguarded by bisection inside the bracket found so far (g(e) >= 0)
             z = min(ws[w, S_Z], e)
             _soil_load(z, e, R, xs, wgt, sdep, k_eq, nexp, k_u, res)
             g = res[0] - k_vr * (e - z)
-            dz = -g / (res[1] + k_vr)
-            if abs(dz) <= NEWTON_JUMP and res[0] > 0.0:
-                z += dz
-                Fz = res[0] + res[1] * dz
-                H = res[2] + res[4] * dz
-            else:
-                hi = e
-                lo = -1e9
-                for it in range(30):
-                    if g > 0.0:
-                        hi = z
-                    else:
-                        lo = z
-                    step = g / (res[1] + k_vr)
-                    if abs(step) < 1e-9 or it == 29:
-                        break  # res holds the values at z
-                    zn = z - step
-                    if zn >= hi or zn <= lo:
-                        zn = 0.5 * (lo + hi)
-                    z = zn
-                    _soil_load(z, e, R, xs, wgt, sdep, k_eq, nexp, k_u, res)
-                    g = res[0] - k_vr * (e - z)
-                Fz = res[0]
-                H = res[2]
+            hi = e
+            lo = -1e9
+            for it in range(30):
+                if g > 0.0:
+                    hi = z
+                else:
+                    lo = z
+                step = g / (res[1] + k_vr)
+                if abs(step) < 1e-9:
+                    break  # res holds the values at z
+                zn = z - step
+                if zn >= hi or zn <= lo:
+                    zn = 0.5 * (lo + hi)
+                z = zn
+                _soil_load(z, e, R, xs, wgt, sdep, k_eq, nexp, k_u, res)
+                g = res[0] - k_vr * (e - z)
+            Fz = res[0]
+            H = res[2]
             lc = res[3]
             defl = e - z
             sink = z

@@ -127,3 +127,28 @@ def test_cleat_spindle_forces():
     k_vr = front.at(static).in_plane.k_vr
     assert static < r["peak_Fz_contact_fl_N"] < static + k_vr * 0.03
     assert min(r["Fx_spindle_fl_N"]) < -0.1 * static
+
+
+@pytest.mark.slow
+def test_full_cornering_study_up_to_2_m_s2():
+    """The default study (0.5 to 2 m/s^2 on R = 20 m): a_y = v^2/R within 2 % at every point,
+    the steer angle grows with a_y (understeer gradient > 0 with this tire set, whose aligning
+    moments load the front axle), slip angles within 10 % of the single-track model up to
+    1 m/s^2."""
+    r = cornering_study()
+    np.testing.assert_allclose(r["lateral_acceleration_m_s2"], r["v2_over_R_m_s2"], rtol=0.02)
+    assert np.all(np.diff(r["steer_angle_deg"]) > 0)
+    assert r["understeer_gradient_deg_per_g"] > 0
+    for key in ("front", "rear"):
+        np.testing.assert_allclose(r[f"slip_angle_{key}_deg"][:2],
+                                   r[f"bicycle_slip_angle_{key}_deg"][:2], rtol=0.10)
+
+
+@pytest.mark.slow
+def test_full_drawbar_study_lete_sand_2wd():
+    """Default slips on LETE sand with 2WD at 103 kPa: pull rises with slip, gross traction
+    stays below the Mohr-Coulomb limit, power balance within 2 %."""
+    r = drawbar_study(TractorParams(drive="2WD", pressure_Pa=103e3), soil="lete_sand")
+    assert np.all(np.diff(r["drawbar_pull_N"]) > 0)
+    assert np.all(np.array(r["gross_traction_N"]) <= np.array(r["mohr_coulomb_limit_N"]))
+    assert r["power_balance_error"] < 0.02
