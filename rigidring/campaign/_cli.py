@@ -1,0 +1,121 @@
+"""``rigidring campaign run|status``: run the virtual test matrix, see what is done.
+
+Only argparse is imported here; the campaign modules are imported inside the handlers.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+
+def register(sub) -> None:
+    camp = sub.add_parser(
+        "campaign", help="run a campaign of virtual tests and identify the rigid-ring tables",
+        description="A campaign runs every virtual test of a preset at every operating "
+        "condition (load x pressure), keeps each result once in a verified results store "
+        "(DIR/store), identifies the parameters and writes the in-plane and out-of-plane "
+        "tables (CSV and JSON, units in headers), one .tir file per condition, the test "
+        "records and a log per run. A killed campaign resumes where it stopped: run the same "
+        "command again.")
+    csub = camp.add_subparsers(dest="campaign_command", metavar="ACTION")
+    csub.required = True
+
+    r = csub.add_parser(
+        "run", help="run (or resume) a campaign",
+        description="Run or resume a campaign. Tests already in the store (same inputs, same "
+        "code) are reused; corrupt or partial entries are rerun. Runs on all local cores by "
+        "default, or on a dask.distributed cluster with --scheduler.")
+    r.add_argument("--tire", default="hlfs", help="tire data set (default: hlfs)")
+    r.add_argument("--soil", default="clayey_loam",
+                   help="soil of the soil tests: clayey_loam (default) or lete_sand; "
+                   "rigid-ground tests ignore it")
+    r.add_argument("--preset", default="rigid-ring-smoke",
+                   help="preset name or path to a preset JSON file (default: rigid-ring-smoke, "
+                   "virtual tests simulated with the rigid-ring model itself; 'quick', "
+                   "'standard', 'fine' and 'smoke' arrive with the FE/SPH rigs)")
+    r.add_argument("--loads-kN", "--loads", dest="loads_kN", type=float, nargs="+",
+                   metavar="KN", default=None,
+                   help="vertical loads in kN (default: the preset's grid, e.g. 3 6 9)")
+    r.add_argument("--pressures-kPa", "--pressures", dest="pressures_kPa", type=float,
+                   nargs="+", metavar="KPA", default=None,
+                   help="inflation pressures in kPa (default: the preset's grid, e.g. "
+                   "103 193 275)")
+    r.add_argument("--out", required=True, metavar="DIR",
+                   help="campaign folder (created; holds store/, tables/, tir/, records/, "
+                   "logs/)")
+    r.add_argument("--jobs", type=int, default=None, metavar="N",
+                   help="local worker processes (default: all cores; 1 runs in this process)")
+    r.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
+                   help="address of a dask.distributed scheduler: send the tests there "
+                   "(needs the 'distributed' extra); the store stays on this machine")
+    r.add_argument("--quiet", action="store_true",
+                   help="no progress bar (it is off anyway when stderr is not a terminal)")
+    r.add_argument("--json", action="store_true",
+                   help="print the run summary (counts, timings in s, output paths) as JSON")
+    r.set_defaults(handler=_run)
+
+    s = csub.add_parser(
+        "status", help="list the tests of a campaign: done, running, missing, failed, corrupt",
+        description="State of every test of the campaign in DIR, from its store: done "
+        "(verified entry), running (claimed by a live process: pid, host, start time), "
+        "missing, failed (error message kept), corrupt (entry fails verification; rerun on "
+        "the next run).")
+    s.add_argument("dir", metavar="DIR", help="campaign folder (the --out of campaign run)")
+    s.add_argument("--json", action="store_true", help="print the full status as JSON")
+    s.set_defaults(handler=_status)
+
+
+def _run(args: argparse.Namespace) -> int:
+    from rigidring.cli import print_json
+
+    from .runner import Campaign, run_campaign
+
+    c = Campaign(args.tire, args.soil, args.preset, args.out,
+                 loads_N=None if args.loads_kN is None else [x * 1e3 for x in args.loads_kN],
+                 pressures_Pa=None if args.pressures_kPa is None
+                 else [x * 1e3 for x in args.pressures_kPa])
+    s = run_campaign(c, jobs=args.jobs, scheduler=args.scheduler, quiet=args.quiet)
+    if args.json:
+        d = s.as_dict()
+        d.pop("ran_keys")
+        print_json(d)
+    else:
+        print(f"{s.total} tests: {len(s.ran)} ran, {s.cached} reused, {len(s.failed)} failed; "
+              f"wall {s.wall_s:.1f} s (tests {s.simulate_s:.1f} s, identification "
+              f"{s.identify_s:.1f} s)")
+        for msg in s.failed.values():
+            print(f"  failed: {msg}")
+        for name, paths in s.outputs.get("tables", {}).items():
+            print(f"  {name}: {paths[0]}")
+        if s.outputs.get("tir"):
+            print(f"  .tir files: {len(s.outputs['tir'])} in {args.out}/tir")
+        print(f"  log: {s.log}")
+    return 1 if s.failed else 0
+
+
+def _status(args: argparse.Namespace) -> int:
+    from rigidring.cli import print_json
+
+    from .runner import campaign_status
+
+    st = campaign_status(args.dir)
+    if args.json:
+        print_json(st)
+        return 0
+    c = st["counts"]
+    print(f"{st['preset']}: {sum(c.values())} tests: " + ", ".join(f"{n} {k}"
+                                                                 for k, n in c.items()))
+    for t in st["tasks"]:
+        if t["state"] == "done":
+            continue
+        d = t["detail"]
+        extra = ""
+        if t["state"] == "running":
+            extra = f" (pid {d.get('pid')} on {d.get('host')})"
+        elif t["state"] == "failed":
+            extra = f": {d.get('error')}"
+        elif t["state"] == "corrupt":
+            extra = f": {d.get('reason')}"
+        print(f"  {t['state']:8s} {t['kind']} @ {t['load_N']:g} N, {t['pressure_Pa']:g} Pa"
+              f"{extra}")
+    return 0

@@ -1,0 +1,163 @@
+"""Presets: which virtual tests a campaign runs, with which rig settings, identified how.
+
+A preset is data: a JSON file ``rigidring/campaign/presets/<name>.json`` (or any path given
+to :func:`load_preset`). Adding a preset is adding a file. Format ``rigidring-preset/1``::
+
+    {"format": "rigidring-preset/1", "name": "rigid-ring-smoke", "description": "...",
+     "loads_N": [3000.0, 6000.0, 9000.0], "pressures_Pa": [103000.0, 193000.0, 275000.0],
+     "seed": 2020,
+     "masses": "rigidring.campaign.smoke:masses",
+     "derive": {"variant": "consistent", "rotational_stiffness": "static"},
+     "tests": [
+       {"kind": "rotational_step_release", "ground": "rigid",
+        "simulate": "rigidring.campaign.smoke:rotational_step_release",
+        "rig": {"moment_N_m": 1000.0, "dt_s": 1e-4, ...},
+        "identify": "identify.procedures:from_record",
+        "identify_masses": {"inertia_kg_m2": "I_by"},
+        "outputs": {"k_btheta": "k_btheta", "zeta": "zeta_btheta", "omega_n": "omega_n_btheta"}},
+       ...]}
+
+``loads_N`` and ``pressures_Pa`` are the default grid. ``masses`` names a function
+``(tire, load_N, pressure_Pa) -> {key of identify.derive.MASSES: SI value}``. Per test:
+``ground`` is ``"rigid"`` or ``"soil"`` (a soil test's store key includes the soil);
+``simulate`` and ``identify`` are dotted names (see :mod:`rigidring.campaign.tasks`); ``rig``
+entries carry units in their keys and enter the store key; ``identify_masses`` passes
+``masses[value]`` to the identifying function as keyword ``key``; ``outputs`` maps the
+identified symbols to the inputs of :func:`identify.derive.derive_tables`.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..errors import DataFileError
+
+__all__ = ["PRESET_FORMAT", "Preset", "TestSpec", "load_preset", "preset_names", "PRESET_DIR"]
+
+PRESET_FORMAT = "rigidring-preset/1"
+PRESET_DIR = Path(__file__).with_name("presets")
+_DOTTED = re.compile(r"^[A-Za-z_][\w.]*:[A-Za-z_]\w*$")
+_KIND = re.compile(r"^[a-z0-9_]+$")
+
+
+@dataclass(frozen=True)
+class TestSpec:
+    """One virtual test of a preset (see the module docstring)."""
+
+    kind: str
+    ground: str
+    simulate: str
+    rig: dict
+    identify: str
+    identify_masses: dict
+    outputs: dict
+
+
+@dataclass(frozen=True)
+class Preset:
+    """A campaign preset: its tests, default grid, masses and derivation settings."""
+
+    name: str
+    description: str
+    loads_N: tuple
+    pressures_Pa: tuple
+    seed: int
+    masses: str
+    derive: dict
+    tests: tuple
+    path: str
+
+    def as_dict(self) -> dict:
+        return {"format": PRESET_FORMAT, "name": self.name, "description": self.description,
+                "loads_N": list(self.loads_N), "pressures_Pa": list(self.pressures_Pa),
+                "seed": self.seed, "masses": self.masses, "derive": dict(self.derive),
+                "tests": [t.__dict__ for t in self.tests]}
+
+
+def preset_names() -> list[str]:
+    """Names of the presets shipped with the package."""
+    return sorted(p.stem for p in PRESET_DIR.glob("*.json"))
+
+
+def _grid(path, doc, key, unit):
+    vals = doc.get(key)
+    if not isinstance(vals, list) or not vals or not all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v > 0
+            for v in vals):
+        raise DataFileError(path, f"{key!r} must be a non-empty list of positive numbers ({unit})",
+                            column=key)
+    return tuple(float(v) for v in vals)
+
+
+def load_preset(name_or_path) -> Preset:
+    """Read a preset by shipped name (:func:`preset_names`) or from a JSON file path.
+
+    Raises
+    ------
+    DataFileError
+        Unknown name, not JSON, wrong format, or a malformed entry (naming the test index and
+        the key, with the expected form).
+    """
+    p = Path(str(name_or_path))
+    if not (p.suffix == ".json" and p.is_file()):
+        p = PRESET_DIR / f"{name_or_path}.json"
+        if not p.is_file():
+            raise DataFileError(str(name_or_path), f"unknown preset; shipped presets: "
+                                f"{', '.join(preset_names())} (or give a path to a "
+                                f"{PRESET_FORMAT} JSON file)")
+    try:
+        doc = json.loads(p.read_text(encoding="utf-8"))
+    except json.JSONDecodeError as exc:
+        raise DataFileError(p, f"not valid JSON: {exc}") from None
+    if not isinstance(doc, dict) or doc.get("format") != PRESET_FORMAT:
+        raise DataFileError(p, f"expected an object with \"format\": {PRESET_FORMAT!r}",
+                            column="format")
+    for key in ("name", "masses"):
+        if not isinstance(doc.get(key), str) or not doc[key]:
+            raise DataFileError(p, f"{key!r} must be a non-empty string", column=key)
+    if not _DOTTED.match(doc["masses"]):
+        raise DataFileError(p, "'masses' must be a dotted name 'package.module:function'",
+                            column="masses")
+    tests = doc.get("tests")
+    if not isinstance(tests, list) or not tests:
+        raise DataFileError(p, "'tests' must be a non-empty list of test objects", column="tests")
+    specs = []
+    seen = set()
+    for i, t in enumerate(tests):
+        where = f"tests[{i}]"
+        if not isinstance(t, dict):
+            raise DataFileError(p, f"{where}: expected an object", column=where)
+        kind = t.get("kind")
+        if not isinstance(kind, str) or not _KIND.match(kind):
+            raise DataFileError(p, f"{where}.kind: expected a name [a-z0-9_]+, got {kind!r}",
+                                column=f"{where}.kind")
+        if kind in seen:
+            raise DataFileError(p, f"{where}: kind {kind!r} appears twice", column=f"{where}.kind")
+        seen.add(kind)
+        if t.get("ground") not in ("rigid", "soil"):
+            raise DataFileError(p, f"{where}.ground: expected 'rigid' or 'soil', got "
+                                f"{t.get('ground')!r}", column=f"{where}.ground")
+        for key in ("simulate", "identify"):
+            if not isinstance(t.get(key), str) or not _DOTTED.match(t[key]):
+                raise DataFileError(p, f"{where}.{key}: expected a dotted name "
+                                    f"'package.module:function', got {t.get(key)!r}",
+                                    column=f"{where}.{key}")
+        for key in ("rig", "identify_masses", "outputs"):
+            if not isinstance(t.get(key, {}), dict):
+                raise DataFileError(p, f"{where}.{key}: expected an object", column=f"{where}.{key}")
+        if not t.get("outputs"):
+            raise DataFileError(p, f"{where}.outputs: map at least one identified symbol to a "
+                                "derive_tables input", column=f"{where}.outputs")
+        specs.append(TestSpec(kind, t["ground"], t["simulate"], dict(t.get("rig", {})),
+                              t["identify"], dict(t.get("identify_masses", {})),
+                              dict(t["outputs"])))
+    seed = doc.get("seed", 0)
+    if isinstance(seed, bool) or not isinstance(seed, int):
+        raise DataFileError(p, f"'seed' must be an integer, got {seed!r}", column="seed")
+    return Preset(doc["name"], str(doc.get("description", "")),
+                  _grid(p, doc, "loads_N", "N"), _grid(p, doc, "pressures_Pa", "Pa"), seed,
+                  doc["masses"], dict(doc.get("derive", {})), tuple(specs), str(p))

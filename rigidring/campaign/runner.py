@@ -1,0 +1,508 @@
+"""Run a campaign: tasks -> store -> identification -> tables, ``.tir`` files and records.
+
+A campaign is a tire x soil x preset x (loads x pressures) grid; each preset test at each
+condition is one task (:mod:`rigidring.campaign.tasks`). :func:`run_campaign`:
+
+1. writes ``<out>/campaign.json`` (the definition and every task's key, kind and condition);
+2. runs every task whose store entry is missing or corrupt (a verified entry is reused;
+   a task claimed by another live process is waited for), in-process (``jobs=1``), on a local
+   process pool (default: all cores), or on a dask.distributed cluster (``scheduler=``); the
+   workers only compute, this process commits each result to the store as it arrives, so a
+   kill at any moment loses at most the tasks in flight;
+3. identifies every record (its preset's ``identify`` function), derives the in-plane and
+   out-of-plane tables (:func:`identify.derive.derive_tables`) and writes::
+
+       <out>/store/                 the results store (rigidring.store)
+       <out>/records/<kind>_<load>N_<pressure>Pa.csv/.json    the test records
+       <out>/identification.json    every procedure result, per record
+       <out>/tables/in_plane.csv|json, out_of_plane.csv|json  (units in headers)
+       <out>/tir/<tire>_<load>N_<pressure>Pa.tir               one per condition
+       <out>/comparison.json        identified vs the tire's reference values
+       <out>/logs/run-<UTC time>-<pid>.log                     one log per run
+
+The ``.tir`` files take the identified parameters and, for those the preset does not
+identify, the tire's reference values (the file's comment says which).
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import math
+import os
+import shutil
+import sys
+import threading
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Sequence
+
+from ..store import Store
+from .presets import Preset, load_preset
+from .tasks import TaskError, compute, make_task, resolve, write_files
+
+__all__ = ["Campaign", "CampaignError", "RunSummary", "run_campaign", "campaign_status",
+           "CAMPAIGN_FORMAT"]
+
+CAMPAIGN_FORMAT = "rigidring-campaign/1"
+_LOG = "rigidring.campaign"
+
+
+class CampaignError(ValueError):
+    """Bad campaign input (unknown tire, soil, empty grid, a folder that is not a campaign)."""
+
+
+SOILS = ("rigid", "clayey_loam", "lete_sand")
+
+
+@dataclass(frozen=True)
+class TaskRef:
+    """One task of a campaign: its test, condition, inputs and store key."""
+
+    kind: str
+    load_N: float
+    pressure_Pa: float
+    inputs: dict
+    key: str
+
+    @property
+    def label(self) -> str:
+        return f"{self.kind} @ {self.load_N:g} N, {self.pressure_Pa:g} Pa"
+
+
+@dataclass
+class Campaign:
+    """A campaign definition.
+
+    Parameters
+    ----------
+    tire : str
+        Tire data set (``"hlfs"``).
+    soil : str
+        Soil of the soil tests (``"clayey_loam"``, ``"lete_sand"``); rigid-ground tests ignore it.
+    preset : str or Preset
+        Preset name or path (:func:`rigidring.campaign.presets.load_preset`).
+    loads_N, pressures_Pa : sequence of float (N, Pa), optional
+        The grid; default the preset's.
+    out : str or Path
+        Output folder (the store lives in ``out/store``).
+    code_version : str, optional
+        Override of the computed code fingerprint in the store keys.
+    """
+
+    tire: str
+    soil: str
+    preset: Preset | str
+    out: Path
+    loads_N: Sequence[float] | None = None
+    pressures_Pa: Sequence[float] | None = None
+    code_version: str | None = None
+    _tasks: list = field(default_factory=list, init=False, repr=False)
+
+    def __post_init__(self):
+        if not isinstance(self.preset, Preset):
+            self.preset = load_preset(self.preset)
+        from .smoke import TIRES
+
+        if self.tire not in TIRES:
+            raise CampaignError(f"tire: unknown {self.tire!r}; known: {', '.join(sorted(TIRES))}")
+        if self.soil not in SOILS:
+            raise CampaignError(f"soil: unknown {self.soil!r}; known: {', '.join(SOILS)}")
+        self.loads_N = _axis("loads_N", self.preset.loads_N if self.loads_N is None
+                             else self.loads_N, "N")
+        self.pressures_Pa = _axis("pressures_Pa", self.preset.pressures_Pa
+                                  if self.pressures_Pa is None else self.pressures_Pa, "Pa")
+        self.out = Path(self.out)
+
+    def tasks(self) -> list[TaskRef]:
+        """Every task, ordered by condition (load, pressure) then preset test order."""
+        if not self._tasks:
+            from ..store import input_hash
+
+            for load in self.loads_N:
+                for pres in self.pressures_Pa:
+                    for spec in self.preset.tests:
+                        inputs = make_task(
+                            preset=self.preset.name, tire=self.tire,
+                            soil=self.soil if spec.ground == "soil" else "rigid", kind=spec.kind,
+                            load_N=load, pressure_Pa=pres, simulate=spec.simulate, rig=spec.rig,
+                            preset_seed=self.preset.seed, code_version=self.code_version)
+                        self._tasks.append(TaskRef(spec.kind, load, pres, inputs,
+                                                   input_hash(inputs)))
+        return list(self._tasks)
+
+    def definition(self) -> dict:
+        return {"format": CAMPAIGN_FORMAT, "tire": self.tire, "soil": self.soil,
+                "preset": self.preset.as_dict(), "loads_N": list(self.loads_N),
+                "pressures_Pa": list(self.pressures_Pa),
+                "tasks": [{"key": t.key, "kind": t.kind, "load_N": t.load_N,
+                           "pressure_Pa": t.pressure_Pa} for t in self.tasks()]}
+
+
+def _axis(name, values, unit) -> tuple:
+    try:
+        vals = tuple(sorted({float(v) for v in values}))
+    except (TypeError, ValueError):
+        raise CampaignError(f"{name}: expected numbers ({unit}), got {values!r}") from None
+    if not vals or not all(math.isfinite(v) and v > 0 for v in vals):
+        raise CampaignError(f"{name}: expected positive finite values ({unit}), got {values!r}")
+    return vals
+
+
+@dataclass
+class RunSummary:
+    """What a run did: task counts, the keys it executed, timings (s) and output paths."""
+
+    total: int = 0
+    ran: list = field(default_factory=list)
+    cached: int = 0
+    failed: dict = field(default_factory=dict)
+    simulate_s: float = 0.0
+    simulate_cpu_s: float = 0.0
+    identify_s: float = 0.0
+    wall_s: float = 0.0
+    log: str = ""
+    outputs: dict = field(default_factory=dict)
+
+    def as_dict(self) -> dict:
+        return {"total": self.total, "ran": len(self.ran), "cached": self.cached,
+                "failed": len(self.failed), "failures": self.failed, "ran_keys": self.ran,
+                "simulate_wall_s": self.simulate_s, "simulate_task_s": self.simulate_cpu_s,
+                "identify_s": self.identify_s, "wall_s": self.wall_s, "log": self.log,
+                "outputs": self.outputs}
+
+
+# ------------------------------------------------------------------------- execution
+def _watch_parent(parent: int) -> None:
+    # a pool worker whose campaign was killed (SIGKILL) must not linger
+    while True:
+        if os.getppid() != parent:
+            os._exit(1)
+        time.sleep(0.5)
+
+
+def _worker_init(parent: int) -> None:
+    threading.Thread(target=_watch_parent, args=(parent,), daemon=True).start()
+
+
+def _execute(todo: list[TaskRef], *, jobs: int, scheduler, log: logging.Logger):
+    """Yield ``(task, result or exception)`` as tasks finish."""
+    if scheduler is not None:
+        yield from _execute_dask(todo, scheduler, log)
+        return
+    if jobs == 1 or len(todo) <= 1:
+        for t in todo:
+            try:
+                yield t, compute(t.inputs)
+            except Exception as exc:  # recorded as a failure of this task
+                yield t, exc
+        return
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    ctx = mp.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx, initializer=_worker_init,
+                             initargs=(os.getpid(),)) as pool:
+        futs = {pool.submit(compute, t.inputs): t for t in todo}
+        for fut in as_completed(futs):
+            exc = fut.exception()
+            yield futs[fut], (exc if exc is not None else fut.result())
+
+
+def _execute_dask(todo, scheduler, log):
+    try:
+        from dask.distributed import Client, as_completed
+    except ImportError:
+        raise CampaignError("--scheduler needs dask.distributed: pip install "
+                            "'rigidring[distributed]'") from None
+    own = not hasattr(scheduler, "submit")
+    client = Client(scheduler) if own else scheduler
+    log.info("dask scheduler %s, %d workers", client.scheduler.address,
+             len(client.scheduler_info().get("workers", {})))
+    try:
+        futs = {}
+        for t in todo:
+            fut = client.submit(compute, t.inputs, key=f"rigidring-task-{t.key}", pure=False)
+            futs[fut.key] = (fut, t)
+        for fut in as_completed([f for f, _ in futs.values()]):
+            t = futs[fut.key][1]
+            exc = fut.exception()
+            yield t, (exc if exc is not None else fut.result())
+    finally:
+        if own:
+            client.close()
+
+
+def _progress(total: int, quiet: bool):
+    if quiet or not sys.stderr.isatty():
+        return None
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        return None
+    return tqdm(total=total, unit="test", desc="campaign", dynamic_ncols=True)
+
+
+def _logger(out: Path) -> tuple[logging.Logger, logging.Handler, Path]:
+    stamp = time.strftime("%Y%m%dT%H%M%SZ", time.gmtime())
+    path = out / "logs" / f"run-{stamp}-{os.getpid()}.log"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    log = logging.getLogger(f"{_LOG}.{os.getpid()}.{id(path)}")
+    log.setLevel(logging.INFO)
+    log.propagate = False
+    h = logging.FileHandler(path, encoding="utf-8")
+    h.setFormatter(logging.Formatter("%(asctime)s %(levelname)s %(message)s"))
+    log.addHandler(h)
+    return log, h, path
+
+
+def run_campaign(campaign: Campaign, *, jobs: int | None = None, scheduler=None,
+                 quiet: bool = False, wait_s: float = 0.2) -> RunSummary:
+    """Run (or resume) ``campaign``; see the module docstring.
+
+    Parameters
+    ----------
+    jobs : int, optional
+        Local worker processes (default ``os.cpu_count()``; 1 runs in this process).
+    scheduler : str or dask.distributed.Client, optional
+        ``"tcp://HOST:PORT"`` of a dask scheduler (or a connected client): the tasks go there.
+    quiet : bool
+        No progress bar (it is also off when stderr is not a terminal).
+    wait_s : float (s)
+        Poll interval while waiting for tasks claimed by another live process.
+    """
+    t_start = time.perf_counter()
+    out = campaign.out
+    out.mkdir(parents=True, exist_ok=True)
+    store = Store(out / "store")
+    log, handler, log_path = _logger(out)
+    summary = RunSummary(log=str(log_path))
+    try:
+        _write_json(out / "campaign.json", campaign.definition())
+        tasks = campaign.tasks()
+        summary.total = len(tasks)
+        log.info("campaign %s: tire %s, soil %s, %d loads x %d pressures, %d tasks, store %s",
+                 campaign.preset.name, campaign.tire, campaign.soil, len(campaign.loads_N),
+                 len(campaign.pressures_Pa), len(tasks), store.root)
+        t_sim = time.perf_counter()
+        pending = [t for t in tasks]
+        bar = _progress(len(tasks), quiet)
+        jobs = max(1, int(jobs if jobs is not None else (os.cpu_count() or 1)))
+        while pending:
+            todo, waiting = [], []
+            for t in pending:
+                ok, reason = store.verify(t.key)
+                if ok:
+                    summary.cached += 1
+                    if bar:
+                        bar.update(1)
+                    continue
+                if reason != "missing":
+                    log.warning("%s: stored entry %s is corrupt (%s): rerun", t.label, t.key,
+                                reason)
+                if store.claim(t.key):
+                    todo.append(t)
+                else:
+                    waiting.append(t)
+            if todo:
+                log.info("running %d tasks (%s)", len(todo),
+                         f"dask {scheduler}" if scheduler is not None else f"{jobs} local jobs")
+            for t in todo:
+                store.log_event("submit", t.key, kind=t.kind, load_N=t.load_N,
+                                pressure_Pa=t.pressure_Pa)
+            try:
+                for t, res in _execute(todo, jobs=jobs, scheduler=scheduler, log=log):
+                    if isinstance(res, BaseException):
+                        store.fail(t.key, res)
+                        store.log_event("failed", t.key, error=str(res))
+                        summary.failed[t.key] = f"{t.label}: {type(res).__name__}: {res}"
+                        log.error("%s failed: %s: %s", t.label, type(res).__name__, res)
+                    else:
+                        store.put(t.inputs, write_files(res["files"]), key=t.key)
+                        store.log_event("done", t.key, seconds=res["seconds"],
+                                        worker=f"{res['host']}:{res['pid']}")
+                        summary.ran.append(t.key)
+                        summary.simulate_cpu_s += res["seconds"]
+                        log.info("%s done in %.2f s on %s:%s", t.label, res["seconds"],
+                                 res["host"], res["pid"])
+                    store.release(t.key)
+                    if bar:
+                        bar.update(1)
+            finally:
+                for t in todo:
+                    store.release(t.key)
+            pending = waiting
+            if pending:
+                log.info("%d tasks claimed by another live process: waiting", len(pending))
+                time.sleep(wait_s)
+        if bar:
+            bar.close()
+        summary.simulate_s = time.perf_counter() - t_sim
+        log.info("tasks: %d ran, %d reused, %d failed", len(summary.ran), summary.cached,
+                 len(summary.failed))
+        if summary.failed:
+            log.error("not identifying: %d tasks failed (see `rigidring campaign status %s`)",
+                      len(summary.failed), out)
+        else:
+            t_id = time.perf_counter()
+            summary.outputs = _finish(campaign, store, tasks, log)
+            summary.identify_s = time.perf_counter() - t_id
+        summary.wall_s = time.perf_counter() - t_start
+        log.info("wall time %.2f s (tasks %.2f s, identification and tables %.2f s)",
+                 summary.wall_s, summary.simulate_s, summary.identify_s)
+        _write_json(out / "logs" / (log_path.stem + ".summary.json"), summary.as_dict())
+        return summary
+    finally:
+        log.removeHandler(handler)
+        handler.close()
+
+
+# ------------------------------------------------------------------------- outputs
+def _write_json(path: Path, obj) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    tmp.write_text(json.dumps(obj, indent=1, sort_keys=True, allow_nan=False) + "\n")
+    os.replace(tmp, path)
+
+
+def _copy(src: Path, dst: Path) -> None:
+    tmp = dst.with_name(f".{dst.name}.{os.getpid()}.tmp")
+    shutil.copyfile(src, tmp)
+    os.replace(tmp, dst)
+
+
+def _stem(kind_or_tire: str, load: float, pres: float) -> str:
+    return f"{kind_or_tire}_{load:g}N_{pres:g}Pa"
+
+
+def _finish(campaign: Campaign, store: Store, tasks: list[TaskRef], log) -> dict:
+    from ..records import read_record
+
+    out = campaign.out
+    specs = {s.kind: s for s in campaign.preset.tests}
+    masses_fn = resolve(campaign.preset.masses)
+    rec_dir = out / "records"
+    rec_dir.mkdir(exist_ok=True)
+    inputs: dict = {}
+    masses_at: dict = {}
+    ident = []
+    for t in tasks:
+        files = store.files(t.key)
+        stem = _stem(t.kind, t.load_N, t.pressure_Pa)
+        _copy(files["record.csv"], rec_dir / f"{stem}.csv")
+        _copy(files["record.json"], rec_dir / f"{stem}.json")
+        rec = read_record(rec_dir / f"{stem}.csv")
+        spec = specs[t.kind]
+        cond = (t.load_N, t.pressure_Pa)
+        if cond not in masses_at:
+            masses_at[cond] = dict(masses_fn(campaign.tire, t.load_N, t.pressure_Pa))
+        kw = {arg: masses_at[cond][m] for arg, m in spec.identify_masses.items()}
+        try:
+            res = resolve(spec.identify)(rec, **kw)
+        except TaskError:
+            raise
+        except Exception as exc:
+            raise CampaignError(f"identification of {t.label} ({rec_dir / stem}.csv) failed: "
+                                f"{type(exc).__name__}: {exc}") from exc
+        vals = inputs.setdefault(cond, {})
+        for sym, target in spec.outputs.items():
+            if sym not in res.value:
+                raise CampaignError(f"{t.label}: identification gave no {sym!r} (has "
+                                    f"{sorted(res.value)}); fix the preset's outputs")
+            vals[target] = float(res.value[sym])
+        ident.append({"kind": t.kind, "load_N": t.load_N, "pressure_Pa": t.pressure_Pa,
+                      "key": t.key, "record": f"records/{stem}.csv", "result": res.as_dict()})
+    _write_json(out / "identification.json", ident)
+    from identify.derive import derive_tables, tables_to_parameter_table
+
+    first = next(iter(masses_at.values()))
+    ip, oop = derive_tables(inputs, first, **campaign.preset.derive)
+    tab_dir = out / "tables"
+    tab_dir.mkdir(exist_ok=True)
+    written = {}
+    for name, rows in (("in_plane", ip), ("out_of_plane", oop)):
+        if not any(len(r) > 3 for r in rows):
+            continue
+        table = (tables_to_parameter_table(rows, [], name=f"{campaign.tire} {name} "
+                                           f"({campaign.preset.name})") if name == "in_plane"
+                 else tables_to_parameter_table([], rows, name=f"{campaign.tire} {name} "
+                                                f"({campaign.preset.name})"))
+        table.write_csv(tab_dir / f"{name}.csv")
+        table.write_json(tab_dir / f"{name}.json")
+        written[name] = [str(tab_dir / f"{name}.csv"), str(tab_dir / f"{name}.json")]
+    log.info("tables written: %s", ", ".join(written))
+    tirs, comparison = _tir_files(campaign, ip, oop, log)
+    _write_json(out / "comparison.json", comparison)
+    return {"tables": written, "tir": tirs, "identification": str(out / "identification.json"),
+            "records": str(rec_dir), "comparison": str(out / "comparison.json")}
+
+
+def _tir_files(campaign: Campaign, ip_rows, oop_rows, log):
+    import warnings
+
+    from ..params import InPlaneParams, OutOfPlaneParams, ParameterError, SYMBOLS
+    from ..tir import write_tir
+    from .smoke import TIRES
+
+    ref = resolve(TIRES[campaign.tire])()
+    tir_dir = campaign.out / "tir"
+    tir_dir.mkdir(exist_ok=True)
+    fields = set(InPlaneParams.__dataclass_fields__) | set(OutOfPlaneParams.__dataclass_fields__)
+    paths, comparison = [], []
+    for r_ip, r_oop in zip(ip_rows, oop_rows):
+        load, pres = r_ip["load_N"], r_ip["pressure_Pa"]
+        row = {**r_ip, **r_oop}
+        overrides = {}
+        for name in sorted(fields):
+            sym = SYMBOLS.get(name)
+            col = f"{name}_{sym.unit}" if sym is not None else None
+            if col in row and isinstance(row[col], float):
+                overrides[name] = row[col]
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            truth = ref.params(load, pres, ground="rigid")
+            try:
+                p = ref.params(load, pres, ground="rigid", **overrides)
+            except ParameterError as exc:
+                log.error("condition %g N, %g Pa: identified parameters invalid (%s): no .tir",
+                          load, pres, exc)
+                continue
+        tv = {**truth.in_plane.as_dict(), **truth.out_of_plane.as_dict()}
+        comparison.append({"load_N": load, "pressure_Pa": pres, "parameters": {
+            k: {"identified": v, "reference": tv.get(k), "unit": SYMBOLS[k].unit,
+                "relative_difference": (v / tv[k] - 1) if tv.get(k) else None}
+            for k, v in overrides.items()}})
+        path = tir_dir / f"{_stem(campaign.tire, load, pres)}.tir"
+        write_tir(path, p, name=f"{campaign.tire} ({campaign.preset.name})",
+                  comment=(f"identified by campaign preset {campaign.preset.name}: "
+                           f"{', '.join(sorted(overrides))}; other values: {campaign.tire} "
+                           "reference data"))
+        paths.append(str(path))
+    log.info("%d .tir files written", len(paths))
+    return paths, comparison
+
+
+# ------------------------------------------------------------------------- status
+def campaign_status(out) -> dict:
+    """State of every task of the campaign in folder ``out`` (from its ``campaign.json``).
+
+    Returns ``{"counts": {state: n}, "tasks": [{"key", "kind", "load_N", "pressure_Pa",
+    "state", "detail"}]}``; states: done, running, missing, failed, corrupt.
+    """
+    out = Path(out)
+    path = out / "campaign.json"
+    if not path.is_file():
+        raise CampaignError(f"{out}: not a campaign folder (no campaign.json); run "
+                            "`rigidring campaign run --out DIR` first")
+    doc = json.loads(path.read_text())
+    store = Store(out / "store")
+    tasks = doc["tasks"]
+    st = {s.key: s for s in store.status([t["key"] for t in tasks])}
+    rows, counts = [], {k: 0 for k in ("done", "running", "missing", "failed", "corrupt")}
+    for t in tasks:
+        s = st[t["key"]]
+        counts[s.state] += 1
+        rows.append({**t, "state": s.state, "detail": s.detail})
+    return {"campaign": {k: doc[k] for k in ("tire", "soil", "loads_N", "pressures_Pa")},
+            "preset": doc["preset"]["name"], "counts": counts, "tasks": rows}
