@@ -23,7 +23,8 @@ import numpy as np
 
 from ._jit import njit_serial
 from .contact import (aligning_moment, rolling_resistance_moment, saturated_tread_force,
-                      saturated_tread_rate, tread_deflection_rate, vertical_contact_force)
+                      saturated_tread_rate, slip_ratio, tread_deflection_rate,
+                      vertical_contact_force)
 
 # ---- state layout (SI): positions, velocities, tread deflections
 X_A, Z_A, TH_A, Y_A, X_B, Z_B, TH_B, Y_B, GA_B = 0, 1, 2, 3, 4, 5, 6, 7, 8
@@ -159,7 +160,8 @@ def evaluate(x, u, p, road, dxdt, y):
         du_y = 0.0
     # rolling resistance follows the rolling speed of the wheel (spindle speed / R_e), so that
     # belt spin oscillations at standstill are not damped by its regularisation
-    m_rr = rolling_resistance_moment(p[P_RRC], fz, p[P_RE], x[VX_A] / p[P_RE], p[P_OMEPS])
+    m_rr = rolling_resistance_moment(p[P_RRC], fz, p[P_RE], np.divide(x[VX_A], p[P_RE]),
+                                     p[P_OMEPS])
 
     if beta == 0.0:
         cb = 1.0
@@ -196,26 +198,27 @@ def evaluate(x, u, p, road, dxdt, y):
     dxdt[U_X] = du_x
     dxdt[U_Y] = du_y
 
-    if y.shape[0] == 0:
-        return
-    # outputs; axle loads are the forces the tire exerts on the rim
-    y[OUT_FX] = fxt
-    y[OUT_FY] = fyt
-    y[OUT_FZ] = fz
-    y[OUT_MZ] = aligning_moment(p[P_KM], x[U_Y] / p[P_SIGY], fz, fy_lim, p[P_KF])
-    y[OUT_MRR] = m_rr
-    y[OUT_FAX] = -f_sx
-    y[OUT_FAZ] = -f_sz
-    y[OUT_FAY] = -f_sy
-    y[OUT_TA] = -m_sth
-    y[OUT_OMA] = x[OM_A]
-    y[OUT_OMB] = x[OM_B]
-    den = v_roll
-    if den < p[P_VEPS]:
-        den = p[P_VEPS]
-    y[OUT_KAPPA] = (x[OM_A] * p[P_RE] - x[VX_A]) / den
-    y[OUT_ALPHA] = x[U_Y] / p[P_SIGY]
-    y[OUT_DEFL] = d
+    if y.shape[0] > 0:
+        # outputs; axle loads are the forces the tire exerts on the rim
+        alpha_t = np.divide(x[U_Y], p[P_SIGY])
+        y[OUT_FX] = fxt
+        y[OUT_FY] = fyt
+        y[OUT_FZ] = fz
+        y[OUT_MZ] = aligning_moment(p[P_KM], alpha_t, fz, fy_lim, p[P_KF])
+        y[OUT_MRR] = m_rr
+        y[OUT_FAX] = -f_sx
+        y[OUT_FAZ] = -f_sz
+        y[OUT_FAY] = -f_sy
+        y[OUT_TA] = -m_sth
+        y[OUT_OMA] = x[OM_A]
+        y[OUT_OMB] = x[OM_B]
+        y[OUT_KAPPA] = slip_ratio(x[VX_A], x[OM_A], p[P_RE], p[P_VEPS])
+        y[OUT_ALPHA] = alpha_t
+        y[OUT_DEFL] = d
+    # Single exit, every array used up to it and no division that can raise: Numba's
+    # reference-count pruning then removes the incref/decref pairs of the array arguments,
+    # which otherwise cost about half of the integrator's time.
+    _keep = x.shape[0] + u.shape[0] + p.shape[0] + road.shape[0] + dxdt.shape[0] + y.shape[0]
 
 
 @njit_serial
@@ -239,7 +242,7 @@ def input_at(t, u_t0, u_dt, u_table, out):
         for j in range(m):
             out[j] = u_table[0, j]
         return
-    s = (t - u_t0) / u_dt
+    s = np.divide(t - u_t0, u_dt)
     if s <= 0.0:
         i = 0
         f = 0.0
@@ -279,7 +282,8 @@ def integrate_rk4(x0, t0, dt, n_steps, stride, p, road, u_t0, u_dt, u_table, x_o
         y_out[0, i] = y[i]
     row = 1
     h2 = 0.5 * dt
-    h6 = dt / 6.0
+    h6 = dt * (1.0 / 6.0)
+    count = 0
     for step in range(n_steps):
         t = t0 + step * dt
         if varying:
@@ -300,7 +304,9 @@ def integrate_rk4(x0, t0, dt, n_steps, stride, p, road, u_t0, u_dt, u_table, x_o
         evaluate(xt, u, p, road, k4, no_y)
         for i in range(n):
             x[i] += h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-        if (step + 1) % stride == 0:
+        count += 1
+        if count == stride:
+            count = 0
             evaluate(x, u, p, road, k1, y)
             for i in range(n):
                 x_out[row, i] = x[i]
