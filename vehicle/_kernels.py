@@ -366,7 +366,8 @@ def tire_forces(xpos, xipos, xmat, cvel, subtree_com, xfrc, ctrl, wi, wc, tab_lo
                 else:
                     lo = z
                 step = g / (res[1] + k_vr)
-                if abs(step) < 1e-9:
+                # 0.1 um in depth: a force residual below k_vr * 1e-7 m (< 0.1 N)
+                if abs(step) < 1e-7:
                     break  # res holds the values at z
                 zn = z - step
                 if zn >= hi or zn <= lo:

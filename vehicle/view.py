@@ -29,6 +29,9 @@ def render_frames(sim, duration_s: float, fps: float, out_dir, width: int = 640,
     import mujoco
     import numpy as np
 
+    # the model file has no lights (the scene has); light the offscreen view with the headlight
+    sim.model.vis.headlight.ambient[:] = 0.45
+    sim.model.vis.headlight.diffuse[:] = 0.7
     try:
         renderer = mujoco.Renderer(sim.model, height=height, width=width)
     except Exception as exc:  # no GL context on this machine
