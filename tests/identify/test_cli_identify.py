@@ -12,7 +12,7 @@ import pytest
 from rigidring.cli import main
 from rigidring.records import Record, write_record
 
-from conftest import damped_free_decay, step_release
+from .conftest import damped_free_decay, step_release
 
 
 def _bare_csv(path, t, y, header="t_s,y"):

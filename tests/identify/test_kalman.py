@@ -10,7 +10,7 @@ import pytest
 from identify.kalman import oscillator_transition, ukf_free_decay
 from identify.signals import two_peak
 
-from conftest import damped_free_decay
+from .conftest import damped_free_decay
 
 
 def test_transition_matrix_is_the_exact_solution():

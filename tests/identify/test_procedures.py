@@ -12,8 +12,8 @@ import pytest
 from identify import procedures as P
 from identify.signals import IdentificationError
 
-from conftest import damped_free_decay, step_release
-from test_slopes import _brush
+from .conftest import damped_free_decay, step_release
+from .test_slopes import _brush
 
 
 def _step(k, m, zeta, force, *, fs, noise=0.01, t_release=0.2, duration=1.0, seed=0):

@@ -15,7 +15,7 @@ from identify.signals import (
     two_peak,
 )
 
-from conftest import damped_free_decay
+from .conftest import damped_free_decay
 
 
 def _trials(fs, f_n, zeta, noise, seeds=50, duration=1.5, **kw):

@@ -10,7 +10,7 @@ import pytest
 from identify.signals import IdentificationError
 from identify.spectra import amplitude_spectrum, first_mode, spectral_peak
 
-from conftest import damped_free_decay
+from .conftest import damped_free_decay
 
 
 def test_sinusoid_peak_between_bins():

@@ -11,7 +11,7 @@ from fe_backend.contact import (NodalForceCoupling, PenaltyParameters, RigidPlan
 from fe_backend.tire.elements import HexSet
 from fe_backend.tire.materials import MooneyRivlin
 from fe_backend.tire.solver import ExplicitModel, ExplicitSolver
-from test_fe_hex import box_mesh
+from .test_fe_hex import box_mesh
 
 STIFF_RUBBER = MooneyRivlin(2.0e6, 0.5e6, 0.45, 1200.0)
 

@@ -10,7 +10,7 @@ from fe_backend.tire.elements import HexSet, MembraneSet, PressureSet
 from fe_backend.tire.materials import FibreLayer, IsotropicSheet, Laminate, MooneyRivlin
 from fe_backend.tire.solver import (ExplicitModel, ExplicitSolver, InstabilityError, RigidBody,
                                     smooth_ramp)
-from test_fe_hex import box_mesh
+from .test_fe_hex import box_mesh
 
 RUBBER = MooneyRivlin(0.3e6, 0.1e6, 0.45, 1100.0, "soft rubber")
 
