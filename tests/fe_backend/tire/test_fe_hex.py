@@ -10,7 +10,7 @@ from scipy.optimize import brentq
 from fe_backend._jit import get_threads, set_threads
 from fe_backend.tire.elements import HexSet, MeshError
 from fe_backend.tire.materials import MooneyRivlin
-from fe_numpy_reference import hex_internal_forces
+from .fe_numpy_reference import hex_internal_forces
 
 # Shoulder card of Table 3-1 (C10 0.67 MPa, C01 2.46 MPa, nu 0.499, 1350 kg/m^3).
 SHOULDER = MooneyRivlin(0.67e6, 2.46e6, 0.499, 1350.0, "shoulder")

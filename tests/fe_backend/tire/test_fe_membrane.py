@@ -8,7 +8,7 @@ import pytest
 
 from fe_backend.tire.elements import MembraneSet, PressureSet
 from fe_backend.tire.materials import FibreLayer, IsotropicSheet, Laminate, transformed_stiffness
-from fe_numpy_reference import tri_internal_forces
+from .fe_numpy_reference import tri_internal_forces
 
 # Sidewall card 6 of Table 3-2 (parent 800 MPa / 0.46, cords 800 MPa at 0 and 90 deg, G 1 MPa)
 # with assumed thicknesses 0.5 mm each (the study does not print them).
