@@ -7,7 +7,9 @@ slip, rolling resistance): rolling at 10 m/s on a flat road with a 200 N m drive
     python benchmarks/rigidring_speed.py [--t-sim-s 10] [--t-ivp-s 0.5] [--repeat 3]
 
 ``realtime_factor`` = simulated time / wall time of the compiled run (best of ``--repeat``,
-after a warm-up call that compiles or loads the cache). ``ratio_vs_solve_ivp`` = wall time per
+after a warm-up call that compiles or loads the cache); ``realtime_factor_cpu`` uses the
+process CPU time instead, which is what one otherwise idle core would give when the machine is
+shared (compare ``loadavg_1min`` with ``cpu_count``). ``ratio_vs_solve_ivp`` = wall time per
 simulated second of solve_ivp (DOP853, rtol 1e-8, same rhs) / that of the compiled run.
 Set ``NUMBA_NUM_THREADS=1`` for a one-core figure; the kernels are serial anyway.
 """
@@ -52,12 +54,15 @@ def main(argv=None) -> dict:
     t0 = time.perf_counter()
     model.simulate(0.01, x0, u0, dt_s=args.dt_s)
     warmup = time.perf_counter() - t0
-    walls = []
+    walls, cpus = [], []
     for _ in range(max(1, args.repeat)):
         t0 = time.perf_counter()
+        c0 = time.process_time()
         sim = model.simulate(args.t_sim_s, x0, u0, dt_s=args.dt_s, stride=10)
+        cpus.append(time.process_time() - c0)
         walls.append(time.perf_counter() - t0)
     wall = min(walls)
+    cpu = min(cpus)
     t0 = time.perf_counter()
     ivp = model.simulate(args.t_ivp_s, x0, u0, dt_s=args.dt_s, stride=10, method="solve_ivp",
                          rtol=1e-8, atol=1e-10)
@@ -72,6 +77,8 @@ def main(argv=None) -> dict:
         "wall_all_s": walls,
         "warmup_s": warmup,
         "realtime_factor": args.t_sim_s / wall,
+        "realtime_factor_cpu": args.t_sim_s / cpu,
+        "cpu_s": cpu,
         "ns_per_step": wall / n_steps * 1e9,
         "t_ivp_s": args.t_ivp_s,
         "wall_ivp_s": wall_ivp,

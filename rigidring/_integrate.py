@@ -38,6 +38,8 @@ IN_AXA, IN_AZA, IN_ALA, IN_AYA = 4, 5, 6, 7  # prescribed rim accelerations
 IN_PSI, IN_GAMMA = 8, 9  # slip (steer) angle, rim camber
 IN_W, IN_WDOT, IN_BETA = 10, 11, 12  # road height, its rate, road slope (added to the profile)
 N_INPUT = 13
+# optional slot after the inputs: tan(psi), precomputed by the integrator (constant inputs)
+IN_TANPSI = 13
 
 # ---- output layout
 (OUT_FX, OUT_FY, OUT_FZ, OUT_MZ, OUT_MRR, OUT_FAX, OUT_FAZ, OUT_FAY, OUT_TA, OUT_OMA, OUT_OMB,
@@ -150,7 +152,9 @@ def evaluate(x, u, p, road, dxdt, y):
         du_x = tread_deflection_rate(x[U_X], v_sx, v_roll, p[P_SIGX])
         du_x = saturated_tread_rate(x[U_X], du_x, p[P_KCX], fx_lim)
         v_sy = x[VY_B] + p[P_RLAT] * x[OMX_B]
-        if u[IN_PSI] != 0.0:
+        if u.shape[0] > N_INPUT:
+            v_sy -= x[VX_A] * u[IN_TANPSI]
+        elif u[IN_PSI] != 0.0:
             v_sy -= x[VX_A] * math.tan(u[IN_PSI])
         du_y = tread_deflection_rate(x[U_Y], v_sy, v_roll, p[P_SIGY])
         du_y = saturated_tread_rate(x[U_Y], du_y, p[P_KCY], fy_lim)
@@ -235,7 +239,10 @@ def outputs_kernel(x, u, p, road, y):
 
 @njit_serial
 def input_at(t, u_t0, u_dt, u_table, out):
-    """Inputs at time t: linear interpolation in a uniformly sampled table (rows = times)."""
+    """Inputs at time t: linear interpolation in a uniformly sampled table (rows = times).
+
+    Fills the first ``u_table.shape[1]`` entries of ``out``.
+    """
     n = u_table.shape[0]
     m = u_table.shape[1]
     if n == 1:
@@ -270,11 +277,12 @@ def integrate_rk4(x0, t0, dt, n_steps, stride, p, road, u_t0, u_dt, u_table, x_o
     k3 = np.empty(n)
     k4 = np.empty(n)
     xt = np.empty(n)
-    u = np.empty(u_table.shape[1])
+    u = np.empty(N_INPUT + 1)
     y = np.empty(N_OUTPUT)
     no_y = np.empty(0)
     varying = u_table.shape[0] > 1
     input_at(t0, u_t0, u_dt, u_table, u)
+    u[IN_TANPSI] = math.tan(u[IN_PSI])
     evaluate(x, u, p, road, k1, y)
     for i in range(n):
         x_out[0, i] = x[i]
@@ -288,11 +296,13 @@ def integrate_rk4(x0, t0, dt, n_steps, stride, p, road, u_t0, u_dt, u_table, x_o
         t = t0 + step * dt
         if varying:
             input_at(t, u_t0, u_dt, u_table, u)
+            u[IN_TANPSI] = math.tan(u[IN_PSI])
         evaluate(x, u, p, road, k1, no_y)
         for i in range(n):
             xt[i] = x[i] + h2 * k1[i]
         if varying:
             input_at(t + h2, u_t0, u_dt, u_table, u)
+            u[IN_TANPSI] = math.tan(u[IN_PSI])
         evaluate(xt, u, p, road, k2, no_y)
         for i in range(n):
             xt[i] = x[i] + h2 * k2[i]
@@ -301,6 +311,7 @@ def integrate_rk4(x0, t0, dt, n_steps, stride, p, road, u_t0, u_dt, u_table, x_o
             xt[i] = x[i] + dt * k3[i]
         if varying:
             input_at(t + dt, u_t0, u_dt, u_table, u)
+            u[IN_TANPSI] = math.tan(u[IN_PSI])
         evaluate(xt, u, p, road, k4, no_y)
         for i in range(n):
             x[i] += h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
