@@ -1,0 +1,38 @@
+"""Virtual tests on rigid surfaces with the coarse HLFS tire (long runs: marked slow)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from fe_backend.rigs import VerticalStiffnessRig
+from fe_backend.tire.model import hlfs_tire
+
+
+@pytest.mark.slow
+def test_vertical_stiffness_rig_closes_energy_and_gives_a_record_identify_reads():
+    """Inflate the coarse HLFS tire to 193 kPa and press it on rigid ground to 6 kN.
+
+    Physics checked: (i) the energy balance (pressure work + rim reaction work = kinetic +
+    stored + sidewall damping + contact) closes within 2 % in both phases; (ii) quasi-static
+    equilibrium: over the hold, the mean vertical force the tire exerts on the rim equals the
+    ground force within 3 %; (iii) the ground force grows monotonically with deflection while
+    pressing (no contact chatter); (iv) the record goes through ``identify`` (kind
+    ``vertical_stiffness``) and its slope agrees with the rig's own fit within 10 %, inside
+    the band a 220/70B16 tire can have (150-600 N/mm; measured 250 N/mm)."""
+    out = VerticalStiffnessRig(pressure_Pa=193e3, load_N=6000.0).run(hlfs_tire("coarse"))
+    run, rec, h = out["run"], out["record"], out["history"]
+    assert run["reached_load"]
+    assert run["energy_balance_error_inflation_1"] < 0.02
+    assert run["energy_balance_error_loading_1"] < 0.02
+    hold = h["t_s"] >= h["t_s"][-1] - 0.015
+    assert h["rim_force_N"][hold].mean() == pytest.approx(h["ground_force_N"][hold].mean(),
+                                                          rel=0.03)
+    press = (rec.columns["force"] > 200.0) & (np.arange(len(h["t_s"])) < np.argmax(
+        rec.columns["force"]))
+    assert np.all(np.diff(rec.columns["force"][press]) > -0.02 * 6000.0)
+    from identify.procedures import from_record
+
+    k = from_record(rec).value["k_tot"]
+    assert k == pytest.approx(out["k_tot_N_per_m"], rel=0.10)
+    assert 150e3 < k < 600e3
