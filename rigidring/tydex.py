@@ -104,8 +104,11 @@ def _line(name: str, desc: str, unit_text: str, *values: str) -> str:
 
 
 def write_tdx(path, record: Record, *, measid: str | None = None,
-              supplier: str = "rigidring") -> Path:
+              supplier: str = "rigidring", dated: bool = True) -> Path:
     """Write ``record`` as a TYDEX 1.3 file (atomically: temporary file, then rename).
+
+    ``dated=False`` leaves out the DATE and CLCKTIME header lines, so that the same record
+    always gives the same bytes (campaign outputs are compared byte for byte).
 
     Values are written in SI (factor 1, offsets 0) with ``repr`` precision, so that
     :func:`read_tdx` returns the same record.
@@ -145,18 +148,19 @@ def write_tdx(path, record: Record, *, measid: str | None = None,
     lines = ["**HEADER",
              _line("RELEASE", "Release of TYDEX-Format", "", TYDEX_RELEASE),
              _line("MEASID", "Measurement ID", "", measid or record.kind),
-             _line("SUPPLIER", "Data supplier", "", supplier),
-             _line("DATE", "Date", "", time.strftime("%d-%m-%Y", now)),
-             _line("CLCKTIME", "Clock time", "", time.strftime("%H:%M:%S", now)),
-             "**COMMENTS",
+             _line("SUPPLIER", "Data supplier", "", supplier)]
+    if dated:
+        lines += [_line("DATE", "Date", "", time.strftime("%d-%m-%Y", now)),
+                  _line("CLCKTIME", "Clock time", "", time.strftime("%H:%M:%S", now))]
+    lines += ["**COMMENTS",
              f"Test record '{record.kind}' written by rigidring.tydex (values in SI)."]
     for i in range(0, len(meta_text), 60):
         lines.append(f"{_META} {meta_text[i:i + 60]}")
     lines.append("**CONSTANTS")
-    for key, (ch, desc) in _CONDITION.items():
+    for key, (ch, what) in _CONDITION.items():
         if key in record.condition:
             tok = key.split("_", 1)[1]
-            lines.append(_line(ch, desc, _printed(tok), repr(float(record.condition[key]))))
+            lines.append(_line(ch, what, _printed(tok), repr(float(record.condition[key]))))
     lines.append("**MEASURCHANNELS")
     for base, ch in names.items():
         desc = STANDARD_CHANNELS[base][1] if base in STANDARD_CHANNELS else \

@@ -14,6 +14,7 @@ condition is one task (:mod:`rigidring.campaign.tasks`). :func:`run_campaign`:
 
        <out>/store/                 the results store (rigidring.store)
        <out>/records/<kind>_<load>N_<pressure>Pa.csv/.json    the test records
+       <out>/records/<kind>_<load>N_<pressure>Pa.tdx          the same, as TYDEX
        <out>/identification.json    every procedure result, per record
        <out>/tables/in_plane.csv|json, out_of_plane.csv|json  (units in headers)
        <out>/tir/<tire>_<load>N_<pressure>Pa.tir               one per condition
@@ -378,6 +379,7 @@ def _stem(kind_or_tire: str, load: float, pres: float) -> str:
 
 def _finish(campaign: Campaign, store: Store, tasks: list[TaskRef], log) -> dict:
     from ..records import read_record
+    from ..tydex import write_tdx
 
     out = campaign.out
     specs = {s.kind: s for s in campaign.preset.tests}
@@ -393,6 +395,8 @@ def _finish(campaign: Campaign, store: Store, tasks: list[TaskRef], log) -> dict
         _copy(files["record.csv"], rec_dir / f"{stem}.csv")
         _copy(files["record.json"], rec_dir / f"{stem}.json")
         rec = read_record(rec_dir / f"{stem}.csv")
+        write_tdx(rec_dir / f"{stem}.tdx", rec, measid=f"{campaign.tire} {stem}",
+                  supplier=f"rigidring campaign {campaign.preset.name}", dated=False)
         spec = specs[t.kind]
         cond = (t.load_N, t.pressure_Pa)
         if cond not in masses_at:

@@ -67,6 +67,14 @@ def test_smoke_campaign_recovers_the_model_parameters(reference):
     assert header[:2] == ["load_N", "pressure_Pa"] and "k_bz_N_per_m" in header
     assert len(list((out / "tir").glob("*.tir"))) == 4
     assert len(list((out / "records").glob("*.csv"))) == 16
+    # every record also as TYDEX, read back to the same columns
+    from rigidring.records import read_record
+    from rigidring.tydex import read_tdx
+
+    tdx = sorted((out / "records").glob("*.tdx"))
+    assert len(tdx) == 16
+    a, b = read_record(tdx[0].with_suffix(".csv")), read_tdx(tdx[0])
+    assert a.kind == b.kind and all((a.columns[k] == b.columns[k]).all() for k in a.columns)
     assert Path(summary.log).is_file() and "wall time" in Path(summary.log).read_text()
 
 
