@@ -155,6 +155,7 @@ class SPHSolver:
         self.dvdt = np.zeros((self.n, 3))
         self.grad_v = np.zeros((self.n, 9))
         self.a_wall = np.zeros((self.n, 3))
+        self._impulse = np.zeros((self.n, 3))
         #: rigid tools (objects with ``apply(solver)`` and ``advance(dt)``, e.g.
         #: :class:`fe_backend.soil.tools.CircularPlate`), applied after the pair forces
         self.tools = []
@@ -256,6 +257,9 @@ class SPHSolver:
                          self.card.shear_modulus, self.alpha_phi, self.alpha_psi, self.k_c,
                          1 if self.settings.plastic else 0, self.yielded)
         ki.drift(n, self.x, self.v, self.rho, self.drho, self.dt)
+        ki.reflect_at_walls(n, self.x, self.v, self.m, self._lo, self._hi, self._wall_lo,
+                            self._wall_hi, self._impulse)
+        self.wall_impulse += self._impulse.sum(axis=0)
         for tool in self.tools:
             tool.advance(self.dt)
         self.t += self.dt
