@@ -22,8 +22,11 @@ The rolling speed ``|V|`` of the relaxation equations is the spindle's forward s
 ``|v_xa|`` (Pacejka 2012, eq. 7.7). The total lateral relaxation length of the tire on the
 ground is then ``k_f / k_l,tot`` (the structural compliance of the sidewall adds
 ``k_f (1/k_by + R^2/k_bgamma)`` to ``sigma_c``), which is how the reference study defines it
-(``sigma = k_f / k_l_tot``); :attr:`RigidRingModel.relaxation_length_m` reports it, and
-``OutOfPlaneParams.sigma`` is compared with it, not used (see :func:`pack`).
+(``sigma = k_f / k_l_tot``); :attr:`RigidRingModel.relaxation_length_m` reports it.
+``OutOfPlaneParams.sigma`` is not used by the equations: a consistent parameter set has
+``sigma == relaxation_length_m``. For the HLFS set at 6 kN, 193 kPa on clayey loam the model
+gives 0.123 m against the printed 0.064 m, because the study's ``k_l_tot_soil`` (420 kN/m)
+exceeds its rigid-ground ``k_l`` (288 kN/m), which a soil spring in series cannot do.
 
 Vertical damping on soil: the Kelvin-Voigt residual element (``k_vr, c_vr``) in series with the
 soil (``k_soil, c_soil``) is replaced by one Kelvin-Voigt element with ``k_c = k_vr k_soil /
