@@ -137,9 +137,11 @@ def register(sub) -> None:
     mp.add_argument("--measured", required=True, help="CSV with columns load_N (N), "
                     "pressure_kPa (kPa), pass (1, 2, ...), rrc_measured (1)")
     mp.add_argument("--pass", dest="pass_number", type=int, required=True,
-                    help="pass number to predict (> the passes given)")
+                    help="pass number to predict (1, 2, ...; normally the pass after the "
+                    "measured ones)")
     mp.add_argument("--n-exponent", type=float, default=0.5, help="Bekker sinkage exponent n "
-                    "of the soil (1); default: clayey soil, Wong's Table 2.3")
+                    "of the soil (1); an assumption: clayey soils lie near 0.5 in Wong's "
+                    "tables (Theory of Ground Vehicles, ch. 2)")
     mp.add_argument("--plate-sinkage-mm", type=float, default=48.0, help="measured plate "
                     "sinkage (mm) that calibrates the soil modulus")
     mp.add_argument("--plate-pressure-kPa", type=float, default=80.0,

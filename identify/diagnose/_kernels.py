@@ -110,7 +110,8 @@ def simulate_coulomb(t, x0, v0, omega, zeta, d, offset, out):
         c1 = (v + sigma * u0) / wd
         while i < n and t[i] - ta < tau_end:
             tau = t[i] - ta
-            out[i] = e + math.exp(-sigma * tau) * (u0 * math.cos(wd * tau) + c1 * math.sin(wd * tau))
+            out[i] = e + math.exp(-sigma * tau) * (u0 * math.cos(wd * tau)
+                                                   + c1 * math.sin(wd * tau))
             i += 1
         decay = math.exp(-sigma * tau_end)
         x = e + decay * (u0 * math.cos(theta) + c1 * math.sin(theta))

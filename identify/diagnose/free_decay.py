@@ -374,6 +374,9 @@ def _trend_text(table):
         f"{_fmt(np.mean(f[-m:]))} Hz at small amplitude "
         f"({_fmt(100 * (np.mean(f[-m:]) / np.mean(f[:m]) - 1))} %)",
     ]
+    if a[-1] > 0.6 * a[0]:
+        parts.append("the record spans a narrow amplitude range, so dry friction and viscous "
+                     "damping are hard to tell apart (the evidence is weak)")
     return "; ".join(parts)
 
 

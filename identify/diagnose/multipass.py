@@ -23,9 +23,10 @@ pressure under the rigid wheel is below the inflation pressure (Bekker's criteri
 stiffness neglected); the result says so.
 
 Calibration uses the given passes only: the soil modulus k from the measured plate sinkage
-(48 mm at 80 kPa for the study's clayey loam) with an assumed exponent n (0.5, Wong's clayey
-soil), times a tire-to-plate factor s_k fitted to the measured RRC; the extended model also
-fits k_u. The baseline fits s_k alone with every pass computed as a first pass.
+(48 mm at 80 kPa for the study's clayey loam) with an assumed exponent n (0.5; clayey
+soils lie near it in Wong's tables), times a tire-to-plate factor s_k fitted to the measured
+RRC; the extended model also fits k_u. The baseline fits s_k alone with every pass computed
+as a first pass.
 
 References
 ----------
@@ -238,6 +239,9 @@ def predict_multipass(rows, pass_number: int, *, n_exponent=0.5, plate_sinkage_m
     for pressure in sorted({p for _, p in groups}):
         sel = np.asarray(rows["pressure_kPa"]) == pressure
         sub = {key: np.asarray(v)[sel] for key, v in rows.items()}
+        if len(np.unique(sub["pass"])) < 2:
+            raise ValueError(f"at {pressure:g} kPa only pass {int(sub['pass'][0])} is "
+                             "measured; the memory model needs at least two measured passes")
         base = calibrate(sub, memory=False, **kw)
         ext = calibrate(sub, memory=True, **kw)
         models[f"{pressure:g}_kPa"] = {"baseline": base, "extended": ext}

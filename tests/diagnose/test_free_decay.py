@@ -70,7 +70,8 @@ def test_hidden_effect_is_named_50_per_effect():
     for effect in FREE_DECAY_EFFECTS:
         found = _check_effect(effect, 50)
         gains[effect] = [r["gain"] for r, _ in found]
-        print(effect, len(found), "/ 50 correct; median gain", np.median(gains[effect]))
+        g = gains[effect]
+        print(effect, len(found), "/ 50 correct; median gain", np.median(g), "min", min(g))
     all_gains = np.concatenate([gains[e] for e in FREE_DECAY_EFFECTS if e != "none"])
     assert np.median(all_gains) >= 3.0
 
@@ -92,6 +93,7 @@ def test_false_alarm_rate_of_default_thresholds_by_bootstrap():
             r = diagnose_free_decay(t, base.pred + rng.normal(0, sd, len(t)))
             fired += r["effect"] != "none"
             total += 1
+    print("bootstrap false alarms", fired, "of", total)
     assert fired <= 0.05 * total
 
 
@@ -156,3 +158,18 @@ def test_cli_json_and_bad_records(tmp_path, capsys):
         assert main(["diagnose", "free-decay", str(path), "--json"]) == 2
         err = capsys.readouterr().err
         assert words in err and str(path) in err
+
+
+def test_narrow_amplitude_range_is_called_weak_evidence():
+    """A lightly damped linear decay over 8 cycles (amplitude falls by ~20 %) is `none`, and
+    the words warn that friction and viscous damping cannot be told apart on it (the issue's
+    known trap)."""
+    fs, f, zeta = 1500.0, 10.0, 0.004
+    t = np.arange(0.0, 8.0 / f, 1.0 / fs)
+    w = 2 * np.pi * f
+    y = np.exp(-zeta * w * t) * np.cos(w * np.sqrt(1 - zeta ** 2) * t)
+    y += np.random.default_rng(5).normal(0.0, 0.01, len(t))
+    r = diagnose_free_decay(t, y)
+    assert r["effect"] == "none"
+    assert "narrow amplitude range" in r["evidence"]
+    assert r["baseline"]["zeta"] == pytest.approx(zeta, abs=0.001)

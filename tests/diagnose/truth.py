@@ -34,8 +34,8 @@ def _coulomb(t, x0, v0, omega, zeta, d, c):
         def rhs(_, z, s=s):
             return [z[1], -2 * zeta * omega * z[1] - omega ** 2 * (z[0] - c) - omega ** 2 * d * s]
 
-        def stop(_, z, s=s):
-            return z[1] if abs(z[1]) > 0 or True else 1.0
+        def stop(_, z):
+            return z[1]
         stop.terminal = True
         stop.direction = -s
         sel = t >= ta
@@ -55,7 +55,8 @@ def free_decay_case(effect: str, seed: int):
 
     Ranges (issue 8): noise 0.5-2 % of the initial amplitude, sampling 1-2 kHz, 8-30 cycles;
     friction drop 3-8 % of the initial amplitude per cycle
-    over 12-30 cycles; velocity-squared damping ratio 0.03-0.10 at the initial amplitude; backbone shift 5-20 %; second mode
+    over 12-30 cycles; velocity-squared damping ratio 0.03-0.10 at the initial amplitude;
+    backbone shift 5-20 %; second mode
     10-30 % of the first mode's amplitude at 1.5-3.5 times its frequency.
     """
     rng = np.random.default_rng([8, FREE_DECAY_EFFECTS.index(effect), seed])
