@@ -129,3 +129,37 @@ def test_compiled_and_solve_ivp_agree_on_cleat_run():
         assert np.abs(a[name] - b[name]).max() < 1e-4 * span, name
     # the cleat really excites the tire: peak axle load rise of several hundred N
     assert np.ptp(a["F_axle_z_N"]) > 500.0
+
+
+def test_damped_energy_balance():
+    """Energy balance of a damped standing tire (x held, so only the dampers dissipate):
+    E(t) - E(0) = -int_0^t [c_bx dv_x^2 + c_bz dv_z^2 + c_btheta dom_y^2 + c_by dv_y^2
+    + c_bgamma om_x^2 + c_vr d'^2] dt (relative velocities across each damper; d' the contact
+    compression rate). Trapezoidal quadrature of the simulated dissipation at 0.05 ms matches
+    the energy drop to 1e-4 of it, and E never increases."""
+    p = {**HLFS, "rrc": 0.0}
+    model = RigidRingModel(params_from_symbols(p), rim=("z", "theta", "y"))
+    x_eq, u0 = model.steady_state(6000.0)
+    x0 = x_eq.copy()
+    for name, dev in (("z_b_m", 1e-3), ("theta_b_rad", 1e-3), ("y_b_m", 1e-3),
+                      ("gamma_b_rad", 1e-3), ("x_b_m", 5e-4)):
+        x0[I[name]] += dev
+    dt = 5e-5
+    sim = model.simulate(0.2, x0, u0, dt_s=dt)
+    X = sim.x
+    E = np.array([model.energy(x, u0) for x in X])
+
+    def rel(a, b):
+        return X[:, I[a]] - (X[:, I[b]] if b else 0.0)
+
+    power = (p["c_bx"] * rel("vx_b_m_per_s", "vx_a_m_per_s") ** 2
+             + p["c_bz"] * rel("vz_b_m_per_s", "vz_a_m_per_s") ** 2
+             + p["c_btheta"] * rel("omega_b_rad_per_s", "omega_a_rad_per_s") ** 2
+             + p["c_by"] * rel("vy_b_m_per_s", "vy_a_m_per_s") ** 2
+             + p["c_bgamma"] * X[:, I["omegax_b_rad_per_s"]] ** 2
+             + p["c_vr"] * X[:, I["vz_b_m_per_s"]] ** 2)
+    dissipated = np.concatenate([[0.0], np.cumsum(0.5 * dt * (power[1:] + power[:-1]))])
+    drop = E[0] - E
+    assert drop[-1] > 0.5 * (E[0] - model.energy(x_eq, u0))  # most of the energy is gone
+    assert np.abs(drop - dissipated).max() < 1e-4 * drop[-1]
+    assert np.all(np.diff(E) <= 1e-9 * abs(E[0]))
