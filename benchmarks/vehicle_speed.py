@@ -60,13 +60,19 @@ def main(argv=None) -> dict:
     m, d = plain.model, plain.data
 
     dt = soil.model.opt.timestep
-    t_soil = _best(lambda: soil.step(n), args.repeat) / n
-    t_flat = _best(lambda: flat.step(n), args.repeat) / n
-    t_py = _best(lambda: soil.step_python(n // 5), args.repeat) / (n // 5)
-    t_plain = _best(lambda: mujoco.mj_step(m, d, n), args.repeat) / n
     # the bare MuJoCo step of the rigid-ring model (no tire forces, no contacts)
     mb, db = soil.model, mujoco.MjData(soil.model)
-    t_bare = _best(lambda: mujoco.mj_step(mb, db, n), args.repeat) / n
+    runs = {"soil": (lambda: soil.step(n), n), "flat": (lambda: flat.step(n), n),
+            "python": (lambda: soil.step_python(n // 5), n // 5),
+            "plain": (lambda: mujoco.mj_step(m, d, n), n),
+            "bare": (lambda: mujoco.mj_step(mb, db, n), n)}
+    # interleaved, so that a change of machine load hits every variant alike; best kept
+    best = {k: float("inf") for k in runs}
+    for _ in range(args.repeat):
+        for k, (fn, steps) in runs.items():
+            best[k] = min(best[k], _best(fn, 1) / steps)
+    t_soil, t_flat, t_py, t_plain, t_bare = (best[k] for k in
+                                             ("soil", "flat", "python", "plain", "bare"))
     result = {
         "realtime_factor": dt / t_soil,
         "overhead_vs_plain_contacts": t_soil / t_plain,
