@@ -269,6 +269,13 @@ class Store:
             raise StoreError(f"no verified entry for key {key}")
         return json.loads((d / "inputs.json").read_text())
 
+    def manifest(self, key: str) -> dict:
+        """The manifest of a verified entry (``files`` holds each file's SHA-256 and size)."""
+        d = self.get(key)
+        if d is None:
+            raise StoreError(f"no verified entry for key {key}")
+        return json.loads((d / "manifest.json").read_text())
+
     def files(self, key: str) -> dict[str, Path]:
         """``{name: path}`` of the result files of a verified entry."""
         d = self.get(key)

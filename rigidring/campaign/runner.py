@@ -377,10 +377,51 @@ def _stem(kind_or_tire: str, load: float, pres: float) -> str:
     return f"{kind_or_tire}_{load:g}N_{pres:g}Pa"
 
 
-def _finish(campaign: Campaign, store: Store, tasks: list[TaskRef], log) -> dict:
+IDENTIFY_FORMAT = "rigidring-campaign-identify/1"
+
+
+def _identify(campaign: Campaign, store: Store, t: TaskRef, spec, kw: dict, log) -> dict:
+    """Identification of one stored record, itself a store entry (``result.json`` and the
+    record as ``record.tdx``), keyed by the record's content hash, the identifying function,
+    its arguments and the code of ``rigidring`` and the identifier's package (so a rerun
+    test whose record changed is identified again)."""
     from ..records import read_record
+    from ..store import code_fingerprint, input_hash
     from ..tydex import write_tdx
 
+    pkg = spec.identify.split(":")[0].split(".")[0]
+    record_files = store.manifest(t.key)["files"]
+    inputs = {"format": IDENTIFY_FORMAT, "record": t.key,
+              "record_sha256": {n: f["sha256"] for n, f in sorted(record_files.items())},
+              "identify": spec.identify,
+              "kwargs": kw, "code": campaign.code_version if campaign.code_version is not None
+              else code_fingerprint(("rigidring", pkg))}
+    key = input_hash(inputs)
+    if store.get(key) is None:
+        files = store.files(t.key)
+        rec = read_record(files["record.csv"])
+        try:
+            res = resolve(spec.identify)(rec, **kw)
+        except TaskError:
+            raise
+        except Exception as exc:
+            raise CampaignError(f"identification of {t.label} (store entry {t.key}) failed: "
+                                f"{type(exc).__name__}: {exc}") from exc
+        doc = json.dumps(res.as_dict(), indent=1, sort_keys=True, allow_nan=False).encode()
+        stem = _stem(t.kind, t.load_N, t.pressure_Pa)
+
+        def produce(folder):
+            (folder / "result.json").write_bytes(doc)
+            write_tdx(folder / "record.tdx", rec, measid=f"{campaign.tire} {stem}",
+                      supplier=f"rigidring campaign {campaign.preset.name}", dated=False)
+
+        store.put(inputs, produce, key=key)
+        log.info("%s identified (%s)", t.label, spec.identify)
+    files = store.files(key)
+    return {"result": json.loads(files["result.json"].read_text()), "tdx": files["record.tdx"]}
+
+
+def _finish(campaign: Campaign, store: Store, tasks: list[TaskRef], log) -> dict:
     out = campaign.out
     specs = {s.kind: s for s in campaign.preset.tests}
     masses_fn = resolve(campaign.preset.masses)
@@ -390,38 +431,35 @@ def _finish(campaign: Campaign, store: Store, tasks: list[TaskRef], log) -> dict
     masses_at: dict = {}
     ident = []
     for t in tasks:
+        spec = specs[t.kind]
+        cond = (t.load_N, t.pressure_Pa)
+        if cond not in masses_at:
+            masses_at[cond] = {k: float(v) for k, v in
+                               masses_fn(campaign.tire, t.load_N, t.pressure_Pa).items()}
+        kw = {arg: masses_at[cond][m] for arg, m in spec.identify_masses.items()}
+        idr = _identify(campaign, store, t, spec, kw, log)
         files = store.files(t.key)
         stem = _stem(t.kind, t.load_N, t.pressure_Pa)
         _copy(files["record.csv"], rec_dir / f"{stem}.csv")
         _copy(files["record.json"], rec_dir / f"{stem}.json")
-        rec = read_record(rec_dir / f"{stem}.csv")
-        write_tdx(rec_dir / f"{stem}.tdx", rec, measid=f"{campaign.tire} {stem}",
-                  supplier=f"rigidring campaign {campaign.preset.name}", dated=False)
-        spec = specs[t.kind]
-        cond = (t.load_N, t.pressure_Pa)
-        if cond not in masses_at:
-            masses_at[cond] = dict(masses_fn(campaign.tire, t.load_N, t.pressure_Pa))
-        kw = {arg: masses_at[cond][m] for arg, m in spec.identify_masses.items()}
-        try:
-            res = resolve(spec.identify)(rec, **kw)
-        except TaskError:
-            raise
-        except Exception as exc:
-            raise CampaignError(f"identification of {t.label} ({rec_dir / stem}.csv) failed: "
-                                f"{type(exc).__name__}: {exc}") from exc
+        _copy(idr["tdx"], rec_dir / f"{stem}.tdx")
+        values = idr["result"]["values"]
         vals = inputs.setdefault(cond, {})
         for sym, target in spec.outputs.items():
-            if sym not in res.value:
-                raise CampaignError(f"{t.label}: identification gave no {sym!r} (has "
-                                    f"{sorted(res.value)}); fix the preset's outputs")
-            vals[target] = float(res.value[sym])
+            if values.get(sym, {}).get("value") is None:
+                raise CampaignError(f"{t.label}: identification gave no finite {sym!r} (has "
+                                    f"{sorted(values)}); fix the preset's outputs")
+            vals[target] = float(values[sym]["value"])
         ident.append({"kind": t.kind, "load_N": t.load_N, "pressure_Pa": t.pressure_Pa,
-                      "key": t.key, "record": f"records/{stem}.csv", "result": res.as_dict()})
+                      "key": t.key, "record": f"records/{stem}.csv", "result": idr["result"]})
     _write_json(out / "identification.json", ident)
     from identify.derive import derive_tables, tables_to_parameter_table
 
-    first = next(iter(masses_at.values()))
-    ip, oop = derive_tables(inputs, first, **campaign.preset.derive)
+    ip, oop = [], []
+    for cond, vals in sorted(inputs.items()):
+        a, b = derive_tables({cond: vals}, masses_at[cond], **campaign.preset.derive)
+        ip += a
+        oop += b
     tab_dir = out / "tables"
     tab_dir.mkdir(exist_ok=True)
     written = {}
