@@ -38,3 +38,16 @@ def test_help_explains_units(capsys):
         main(["vehicle", "drawbar", "--help"])
     out = capsys.readouterr().out
     assert "kPa" in out and "m/s" in out and "default" in out
+
+
+def test_cli_part_imports_no_heavy_module():
+    """Registering the vehicle subcommands imports neither mujoco nor numba (instant --help)."""
+    import subprocess
+    import sys
+
+    code = ("import sys, argparse; import vehicle.studies._cli as c; "
+            "c.register(argparse.ArgumentParser().add_subparsers()); "
+            "print(sorted(m for m in ('mujoco', 'numba', 'matplotlib') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout
+    assert out.strip() == "[]"
