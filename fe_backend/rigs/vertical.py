@@ -85,6 +85,8 @@ class VerticalStiffnessRig:
     target_dt_s : float (s), optional
         Mass scaling target (reported in the record).
     output_interval_s : float (s), default 5e-4
+    threads : int, optional
+        Kernel threads (default: the solver's choice).
     """
 
     pressure_Pa: float = 193e3
@@ -102,6 +104,7 @@ class VerticalStiffnessRig:
     penalty_factor_1: float = 0.1
     target_dt_s: float | None = None
     output_interval_s: float = 5e-4
+    threads: int | None = None
 
     def __post_init__(self) -> None:
         for name in ("pressure_Pa", "load_N", "inflation_s", "blend_s", "press_speed_m_per_s",
@@ -129,7 +132,7 @@ class VerticalStiffnessRig:
                                     alpha_all_per_s=self.inflation_alpha_per_s,
                                     rim_fixed=(True,) * 6, rim_velocity=rim_velocity)
         solver = ExplicitSolver(model, target_dt_s=self.target_dt_s,
-                                dt_s=self.target_dt_s)
+                                dt_s=self.target_dt_s, threads=self.threads)
         # ground far below during inflation; placed under the tread afterwards
         k = stable_penalty(solver.mass[surf], solver.dt, self.penalty_factor_1)
         plane = RigidPlane(surf, PenaltyParameters(k, solver.mass[surf]), self.friction_1,
@@ -155,7 +158,7 @@ class VerticalStiffnessRig:
             return state["t_stop"] is not None and s.t >= state["t_stop"] + self.hold_s
 
         probes = {"ground_force_N": ground_force,
-                  "rim_force_N": lambda s: float(-s.spindle_force[2]),
+                  "rim_force_N": lambda s: float(s.spindle_force[2]),
                   "contact_nodes_1": lambda s: float(plane.n_in_contact())}
         res = solver.run(t_infl + self.max_press_s + self.hold_s,
                          output_interval_s=self.output_interval_s, probes=probes,

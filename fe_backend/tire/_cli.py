@@ -1,0 +1,104 @@
+"""``rigidring fe ...``: the explicit FE tire from the command line (mesh summary, virtual
+vertical-stiffness test).
+
+Only argparse is imported here; numpy, numba and the solver load inside the handlers.
+"""
+
+from __future__ import annotations
+
+_PRESETS = ("coarse", "standard", "fine")
+
+
+def register(sub) -> None:
+    fe = sub.add_parser(
+        "fe", help="explicit finite-element tire: mesh, virtual tests on rigid surfaces",
+        description="The Numba explicit FE model of the HLFS 220/70B16 tire (Mooney-Rivlin "
+        "hexahedra, layered cord membranes, rigid rim). SI units unless a flag names another.")
+    fsub = fe.add_subparsers(dest="fe_command", metavar="FE_COMMAND")
+
+    m = fsub.add_parser("mesh", help="build the tire mesh and print its summary",
+                        description="Build the parametric HLFS mesh at a preset resolution and "
+                        "print node/element counts by part, mass by part (kg), the stable time "
+                        "step (s) and the geometry (m).")
+    m.add_argument("--mesh", choices=_PRESETS, default="coarse",
+                   help="mesh preset (default coarse; standard and fine are finer)")
+    m.add_argument("--json", action="store_true", help="print the summary as JSON")
+    m.set_defaults(handler=_mesh)
+
+    v = fsub.add_parser(
+        "vertical", help="virtual vertical-stiffness test on rigid ground (record CSV + JSON)",
+        description="Inflate the tire with the rim held, press it on rigid ground at constant "
+        "speed until the ground force reaches --load-N, hold, and write the record "
+        "(t_s, deflection_m, force_N, rim_force_N) with its JSON sidecar. k_tot (N/m) is the "
+        "slope of ground force against deflection above 20 %% of the load.")
+    v.add_argument("--pressure-kPa", type=float, default=193.0, metavar="KPA",
+                   help="inflation pressure in kPa (default 193; HLFS grid 103, 193, 275)")
+    v.add_argument("--load-N", type=float, default=6000.0, metavar="N",
+                   help="largest vertical load in N (default 6000)")
+    v.add_argument("--press-speed-m-per-s", type=float, default=0.25, metavar="V",
+                   help="rim pressing speed in m/s (default 0.25)")
+    v.add_argument("--mesh", choices=_PRESETS, default="coarse",
+                   help="mesh preset (default coarse)")
+    v.add_argument("--target-dt-s", type=float, default=None, metavar="DT",
+                   help="mass-scaling target time step in s (default: none, the stable step)")
+    v.add_argument("--out", metavar="FILE.csv", default=None,
+                   help="write the record here (and FILE.json beside it)")
+    v.add_argument("--json", action="store_true", help="print the result as JSON")
+    v.set_defaults(handler=_vertical)
+
+
+class FECliError(ValueError):
+    """Bad command-line input (exit code 2)."""
+
+
+def _mesh(args) -> int:
+    from rigidring.cli import print_json
+
+    from .model import hlfs_tire
+    from .solver import ExplicitSolver
+
+    tire = hlfs_tire(args.mesh)
+    summary = tire.mesh.summary()
+    summary["mass_by_part_kg"] = tire.mass_by_part()
+    summary["tire_mass_kg"] = tire.tire_mass_kg()
+    summary["stable_dt_s"] = ExplicitSolver(tire.explicit_model()).dt
+    if args.json:
+        print_json(summary)
+    else:
+        print(f"HLFS 220/70B16, mesh {args.mesh}: {summary['nodes']} nodes, "
+              f"{summary['hexahedra']} hexahedra, {summary['membrane_triangles']} membrane "
+              f"triangles; tire mass {summary['tire_mass_kg']:.1f} kg; stable dt "
+              f"{summary['stable_dt_s']:.3e} s")
+        for part, n in summary["elements_by_part"].items():
+            print(f"  {part:18s} {n:7d} elements  {summary['mass_by_part_kg'][part]:6.2f} kg")
+    return 0
+
+
+def _vertical(args) -> int:
+    if not args.pressure_kPa > 0 or not args.load_N > 0:
+        raise FECliError("--pressure-kPa and --load-N must be > 0")
+    if args.out is not None and not args.out.lower().endswith(".csv"):
+        raise FECliError(f"--out must name a .csv file, got {args.out!r}")
+    from rigidring.cli import print_json
+
+    from ..rigs import VerticalStiffnessRig
+    from .model import hlfs_tire
+
+    rig = VerticalStiffnessRig(pressure_Pa=args.pressure_kPa * 1e3, load_N=args.load_N,
+                               press_speed_m_per_s=args.press_speed_m_per_s,
+                               target_dt_s=args.target_dt_s)
+    out = rig.run(hlfs_tire(args.mesh))
+    if args.out is not None:
+        from rigidring.records import write_record
+
+        write_record(args.out, out["record"])
+    result = {"k_tot_N_per_m": out["k_tot_N_per_m"], "run": out["run"], "record": args.out}
+    if args.json:
+        print_json(result)
+    else:
+        r = out["run"]
+        print(f"k_tot = {out['k_tot_N_per_m'] / 1e3:.1f} N/mm at {args.pressure_kPa:g} kPa "
+              f"(max deflection {r['max_deflection_m'] * 1e3:.1f} mm, energy balance error "
+              f"{r['energy_balance_error_loading_1']:.1e}, {r['steps']} steps, "
+              f"{r['wall_s']:.0f} s)")
+    return 0
