@@ -152,3 +152,14 @@ def test_full_drawbar_study_lete_sand_2wd():
     assert np.all(np.diff(r["drawbar_pull_N"]) > 0)
     assert np.all(np.array(r["gross_traction_N"]) <= np.array(r["mohr_coulomb_limit_N"]))
     assert r["power_balance_error"] < 0.02
+
+
+def test_rear_wheels_run_in_front_ruts():
+    """Equal tracks: the rear tires meet soil the front tires pressed, so their compaction
+    resistance (Bekker work from the rut depth on) is lower than with a 0.4 m wider rear track,
+    where they roll on virgin soil; the front axle, on virgin soil in both cases, is unchanged
+    within 2 %."""
+    same = multipass_study(TractorParams(track_rear_m=1.40), passes=1, section_m=(3.0, 5.0))
+    wide = multipass_study(TractorParams(track_rear_m=1.80), passes=1, section_m=(3.0, 5.0))
+    assert same["rrc_rear"][0] < 0.95 * wide["rrc_rear"][0]
+    assert same["rrc_front"][0] == pytest.approx(wide["rrc_front"][0], rel=0.02)
