@@ -9,7 +9,8 @@ from rigidring.cli import main
 
 def test_multipass_cli_json_and_files(tmp_path, capsys):
     """One pass on clayey loam: exit 0, the JSON summary has the per-pass lists, and the CSV,
-    PNG and JSON files are written."""
+    PNG and JSON files are written (PNG needs matplotlib, the 'plot' extra)."""
+    pytest.importorskip("matplotlib")
     code = main(["vehicle", "multipass", "--passes", "1", "--json", "--out", str(tmp_path)])
     assert code == 0
     summary = json.loads(capsys.readouterr().out)

@@ -10,6 +10,7 @@ import pytest
 
 def test_offscreen_frames(tmp_path):
     """``rigidring vehicle view`` renders 0.4 s at 10 frames/s: 4 PNG frames of 640 x 360."""
+    pytest.importorskip("matplotlib")
     env = dict(os.environ, MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"))
     code = ("import sys; from rigidring.cli import main; sys.exit(main(['vehicle', 'view', "
             f"'--duration-s', '0.4', '--fps', '10', '--out', {str(tmp_path)!r}]))")

@@ -71,8 +71,10 @@ def write_json(path: Path, obj: dict) -> Path:
 
 def plot(path: Path, x, ys: dict, xlabel: str, ylabel: str, title: str) -> Path:
     """Line plot of several series against ``x`` (matplotlib, Agg backend)."""
-    import matplotlib
-
+    try:
+        import matplotlib
+    except ImportError:
+        raise ImportError("PNG plots need matplotlib: pip install 'rigidring[plot]'") from None
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
