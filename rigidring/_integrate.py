@@ -204,7 +204,8 @@ def evaluate(x, u, p, road, dxdt, y):
 
     if y.shape[0] > 0:
         # outputs; axle loads are the forces the tire exerts on the rim
-        alpha_t = np.divide(x[U_Y], p[P_SIGY])
+        # transient slip angle: tan(alpha_t) = F_y,linear / k_f = u_y / sigma_c
+        alpha_t = math.atan(np.divide(x[U_Y], p[P_SIGY]))
         y[OUT_FX] = fxt
         y[OUT_FY] = fyt
         y[OUT_FZ] = fz

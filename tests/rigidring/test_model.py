@@ -54,6 +54,11 @@ def test_steady_rolling_is_an_equilibrium(params):
                                           / math.hypot(om, 0.1), rel=1e-12)
     assert y["F_x_N"] == pytest.approx((T + y["M_rr_N_m"]) / HLFS["R_e"], rel=1e-9)
     assert y["F_y_N"] == pytest.approx(HLFS["k_f"] * math.tan(psi), rel=1e-9)
+    # steady state: the transient slip angle is the imposed one, and the brush aligning
+    # moment is -k_M tan(alpha) (1 - k_f tan(alpha) / (3 mu_y F_z))^3
+    assert y["alpha_t_rad"] == pytest.approx(psi, rel=1e-9)
+    s = HLFS["k_f"] * math.tan(psi) / (3 * 0.8 * 6000.0)
+    assert y["M_z_N_m"] == pytest.approx(-HLFS["k_M"] * math.tan(psi) * (1 - s) ** 3, rel=1e-9)
     # slip needed for the drive force: kappa = F_x / k_k (linear brush range)
     assert y["kappa_1"] == pytest.approx(y["F_x_N"] / HLFS["k_k"], rel=1e-9)
 
