@@ -50,9 +50,22 @@ def register(sub) -> None:
                    "(needs the 'distributed' extra); the store stays on this machine")
     r.add_argument("--quiet", action="store_true",
                    help="no progress bar (it is off anyway when stderr is not a terminal)")
+    r.add_argument("--no-report", action="store_true",
+                   help="do not write the Markdown/HTML report (DIR/report; written by default "
+                   "when matplotlib is installed)")
     r.add_argument("--json", action="store_true",
                    help="print the run summary (counts, timings in s, output paths) as JSON")
     r.set_defaults(handler=_run)
+
+    rep = csub.add_parser(
+        "report", help="(re)write the Markdown/HTML report of a finished campaign",
+        description="Write DIR/report/report.md (images in DIR/report/img) and a "
+        "self-contained DIR/report/report.html: each record with its fit and picked values, "
+        "every parameter against load and pressure beside the reference, and the table of "
+        "differences with the audit findings on the reference marked. Needs matplotlib.")
+    rep.add_argument("dir", metavar="DIR", help="campaign folder (the --out of campaign run)")
+    rep.add_argument("--json", action="store_true", help="print the written paths as JSON")
+    rep.set_defaults(handler=_report)
 
     s = csub.add_parser(
         "status", help="list the tests of a campaign: done, running, missing, failed, corrupt",
@@ -74,7 +87,8 @@ def _run(args: argparse.Namespace) -> int:
                  loads_N=None if args.loads_kN is None else [x * 1e3 for x in args.loads_kN],
                  pressures_Pa=None if args.pressures_kPa is None
                  else [x * 1e3 for x in args.pressures_kPa])
-    s = run_campaign(c, jobs=args.jobs, scheduler=args.scheduler, quiet=args.quiet)
+    s = run_campaign(c, jobs=args.jobs, scheduler=args.scheduler, quiet=args.quiet,
+                     report=not args.no_report)
     if args.json:
         d = s.as_dict()
         d.pop("ran_keys")
@@ -89,6 +103,8 @@ def _run(args: argparse.Namespace) -> int:
             print(f"  {name}: {paths[0]}")
         if s.outputs.get("tir"):
             print(f"  .tir files: {len(s.outputs['tir'])} in {args.out}/tir")
+        if s.outputs.get("report"):
+            print(f"  report: {s.outputs['report']['html']}")
         print(f"  log: {s.log}")
     return 1 if s.failed else 0
 
@@ -118,4 +134,19 @@ def _status(args: argparse.Namespace) -> int:
             extra = f": {d.get('reason')}"
         print(f"  {t['state']:8s} {t['kind']} @ {t['load_N']:g} N, {t['pressure_Pa']:g} Pa"
               f"{extra}")
+    return 0
+
+
+def _report(args: argparse.Namespace) -> int:
+    from rigidring.cli import print_json
+
+    from .report import report_available, write_report
+
+    if not report_available():
+        raise ValueError("the report needs matplotlib: pip install 'rigidring[plot]'")
+    paths = write_report(args.dir)
+    if args.json:
+        print_json(paths)
+    else:
+        print(f"{paths['html']}\n{paths['markdown']} ({len(paths['images'])} images)")
     return 0

@@ -20,6 +20,7 @@ condition is one task (:mod:`rigidring.campaign.tasks`). :func:`run_campaign`:
        <out>/tir/<tire>_<load>N_<pressure>Pa.tir               one per condition
        <out>/comparison.json        identified vs the tire's reference values
        <out>/logs/run-<UTC time>-<pid>.log                     one log per run
+       <out>/report/report.md, report.html, img/*.png          the report (if matplotlib)
 
 The ``.tir`` files take the identified parameters and, for those the preset does not
 identify, the tire's reference values (the file's comment says which).
@@ -162,6 +163,7 @@ class RunSummary:
     simulate_s: float = 0.0
     simulate_cpu_s: float = 0.0
     identify_s: float = 0.0
+    report_s: float = 0.0
     wall_s: float = 0.0
     log: str = ""
     outputs: dict = field(default_factory=dict)
@@ -170,7 +172,8 @@ class RunSummary:
         return {"total": self.total, "ran": len(self.ran), "cached": self.cached,
                 "failed": len(self.failed), "failures": self.failed, "ran_keys": self.ran,
                 "simulate_wall_s": self.simulate_s, "simulate_task_s": self.simulate_cpu_s,
-                "identify_s": self.identify_s, "wall_s": self.wall_s, "log": self.log,
+                "identify_s": self.identify_s, "report_s": self.report_s,
+                "wall_s": self.wall_s, "log": self.log,
                 "outputs": self.outputs}
 
 
@@ -259,7 +262,7 @@ def _logger(out: Path) -> tuple[logging.Logger, logging.Handler, Path]:
 
 
 def run_campaign(campaign: Campaign, *, jobs: int | None = None, scheduler=None,
-                 quiet: bool = False, wait_s: float = 0.2) -> RunSummary:
+                 quiet: bool = False, wait_s: float = 0.2, report: bool = True) -> RunSummary:
     """Run (or resume) ``campaign``; see the module docstring.
 
     Parameters
@@ -272,6 +275,9 @@ def run_campaign(campaign: Campaign, *, jobs: int | None = None, scheduler=None,
         No progress bar (it is also off when stderr is not a terminal).
     wait_s : float (s)
         Poll interval while waiting for tasks claimed by another live process.
+    report : bool
+        Write the Markdown/HTML report (:mod:`rigidring.campaign.report`) if matplotlib is
+        installed (default True).
     """
     t_start = time.perf_counter()
     out = campaign.out
@@ -349,9 +355,22 @@ def run_campaign(campaign: Campaign, *, jobs: int | None = None, scheduler=None,
             t_id = time.perf_counter()
             summary.outputs = _finish(campaign, store, tasks, log)
             summary.identify_s = time.perf_counter() - t_id
+            if report:
+                from .report import report_available, write_report
+
+                if report_available():
+                    t_rep = time.perf_counter()
+                    summary.outputs["report"] = write_report(out)
+                    summary.report_s = time.perf_counter() - t_rep
+                    log.info("report: %s (%.2f s)", summary.outputs["report"]["html"],
+                             summary.report_s)
+                else:
+                    log.warning("no report: matplotlib is not installed (pip install "
+                                "'rigidring[plot]')")
         summary.wall_s = time.perf_counter() - t_start
-        log.info("wall time %.2f s (tasks %.2f s, identification and tables %.2f s)",
-                 summary.wall_s, summary.simulate_s, summary.identify_s)
+        log.info("wall time %.2f s (tasks %.2f s, identification and tables %.2f s, report "
+                 "%.2f s)", summary.wall_s, summary.simulate_s, summary.identify_s,
+                 summary.report_s)
         _write_json(out / "logs" / (log_path.stem + ".summary.json"), summary.as_dict())
         return summary
     finally:

@@ -83,7 +83,7 @@ import sys
 from rigidring.campaign.runner import Campaign, run_campaign
 c = Campaign("hlfs", "clayey_loam", "rigid-ring-smoke", sys.argv[1], loads_N=(3000.0, 6000.0),
              pressures_Pa=(103e3, 193e3), code_version=sys.argv[2])
-run_campaign(c, jobs=1, quiet=True)
+run_campaign(c, jobs=1, quiet=True, report=False)
 """
 
 
@@ -119,7 +119,7 @@ def test_killed_campaign_resumes_and_reruns_only_unfinished(reference, tmp_path)
     # the task in flight left a claim of a dead process: stale, reported as missing
     assert all(s.state in ("done", "missing") for s in store.status(keys))
 
-    summary = run_campaign(_campaign(out), jobs=1, quiet=True)
+    summary = run_campaign(_campaign(out), jobs=1, quiet=True, report=False)
     assert sorted(summary.ran) == sorted(set(keys) - done_at_kill)
     assert summary.cached == len(done_at_kill)
     resumed_submits = [e["key"] for e in store.events() if e["event"] == "submit"
@@ -137,7 +137,8 @@ def test_dask_local_cluster_gives_identical_tables(reference, tmp_path):
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
                                   dashboard_address=None) as cluster, \
             distributed.Client(cluster) as client:
-        summary = run_campaign(_campaign(tmp_path / "dask"), scheduler=client, quiet=True)
+        summary = run_campaign(_campaign(tmp_path / "dask"), scheduler=client, quiet=True,
+                               report=False)
     assert len(summary.ran) == 16 and not summary.failed
     assert _files(tmp_path / "dask") == _files(ref_out)
 
@@ -162,7 +163,7 @@ def test_tampered_entries_are_detected_and_rerun(reference, tmp_path):
     assert st["counts"]["corrupt"] == 2 and st["counts"]["done"] == 14
     reasons = {t["key"]: t["detail"]["reason"] for t in st["tasks"] if t["state"] == "corrupt"}
     assert "truncated" in reasons[k_trunc] and "input_hash" in reasons[k_hash]
-    summary = run_campaign(_campaign(out), jobs=1, quiet=True)
+    summary = run_campaign(_campaign(out), jobs=1, quiet=True, report=False)
     assert sorted(summary.ran) == sorted([k_trunc, k_hash]) and summary.cached == 14
     assert _files(out) == _files(ref_out)
 
@@ -205,3 +206,53 @@ def test_bad_preset_and_campaign_input_errors(tmp_path):
         Campaign("hlfs", "clayey_loam", "rigid-ring-smoke", tmp_path, loads_N=[-3000.0])
     with pytest.raises(ValueError, match="not a campaign folder"):
         campaign_status(tmp_path)
+
+
+def test_report_markdown_and_self_contained_html(reference):
+    """The report has one figure per record and per identified parameter; the HTML embeds
+    each as a base64 PNG that decodes to an image of non-zero size; the Markdown links images
+    that exist beside it; the difference table marks the reference values the audit flags
+    (HLFS Table 6-3 vertical damping: a unit inconsistency with Table 6-7)."""
+    import base64
+    import re
+
+    pytest.importorskip("matplotlib", reason="the report needs matplotlib (extra 'plot')")
+    import matplotlib.image as mpimg
+
+    out, summary = reference
+    rep = summary.outputs["report"]
+    html_text = Path(rep["html"]).read_text()
+    imgs = re.findall(r"src='data:image/png;base64,([A-Za-z0-9+/=]+)'", html_text)
+    comp = json.loads((out / "comparison.json").read_text())
+    n_params = len({s for c in comp for s in c["parameters"]})
+    assert len(imgs) == 16 + n_params
+    for data in imgs:
+        raw = base64.b64decode(data)
+        assert raw[:8] == b"\x89PNG\r\n\x1a\n"
+        arr = mpimg.imread(__import__("io").BytesIO(raw), format="png")
+        assert arr.shape[0] > 100 and arr.shape[1] > 100
+    md = Path(rep["markdown"]).read_text()
+    links = re.findall(r"\]\((img/[^)]+)\)", md)
+    assert len(links) == len(imgs) and all((Path(rep["markdown"]).parent / x).is_file()
+                                           for x in links)
+    assert "unit_inconsistency (Table 6-3 c_bz)" in md
+
+
+def test_report_loads_in_headless_chromium(reference, tmp_path):
+    """Open the HTML in headless Chromium: after load, every image decoded (the page writes
+    data-images-loaded="n/n" on its body, read from the dumped DOM)."""
+    import re
+
+    browser = next((shutil.which(b) for b in ("chromium", "chromium-browser", "google-chrome")
+                    if shutil.which(b)), None)
+    if browser is None:
+        pytest.skip("no chromium on this machine (Debian: apt-get install chromium)")
+    out, summary = reference
+    html_path = Path(summary.outputs["report"]["html"])
+    res = subprocess.run([browser, "--headless", "--disable-gpu", "--no-sandbox",
+                          f"--user-data-dir={tmp_path}", "--virtual-time-budget=5000",
+                          "--dump-dom", html_path.as_uri()],
+                         capture_output=True, text=True, timeout=120)
+    m = re.search(r'data-images-loaded="(\d+)/(\d+)"', res.stdout)
+    assert m, res.stderr[-2000:]
+    assert m.group(1) == m.group(2) and int(m.group(2)) > 16

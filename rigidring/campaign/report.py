@@ -1,0 +1,293 @@
+"""The campaign report: Markdown and self-contained HTML with plots (matplotlib, headless).
+
+:func:`write_report` reads a finished campaign folder and writes::
+
+    <out>/report/report.md      Markdown, images beside it in report/img/
+    <out>/report/report.html    one file, the same images embedded (base64 PNG)
+    <out>/report/img/*.png
+
+Contents:
+
+1. each record with what identification picked from it: a ramp's force against deflection
+   with the fitted line over the chosen linear range; a free decay or step release with the
+   hold window, the release, the fitted equilibrium and the decay envelope
+   ``offset +- A0 exp(-zeta omega_n (t - t_release))`` (``A0`` the amplitude at release), and
+   the identified stiffness, frequency and damping ratio;
+2. every identified parameter against load, one line per pressure, beside the tire's
+   reference values (the study's tables for HLFS);
+3. a table of differences identified vs reference, with the audit findings
+   (:func:`identify.audit.audit_tables`) that concern the reference value marked.
+
+matplotlib is imported here only (optional extra ``plot``); :func:`report_available` tells
+whether it is installed.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import json
+import math
+import os
+import re
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["write_report", "report_available"]
+
+
+def report_available() -> bool:
+    """True if matplotlib is installed."""
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg", force=True)
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _fmt(x) -> str:
+    if x is None or (isinstance(x, float) and not math.isfinite(x)):
+        return "-"
+    return f"{x:.5g}"
+
+
+def _value(result: dict, sym: str):
+    v = result["values"].get(sym)
+    return None if v is None else v["value"]
+
+
+def _record_figure(plt, rec, entry: dict, path: Path) -> str:
+    """Plot one record with what was picked from it; returns a one-line caption."""
+    res = entry["result"]
+    kind = entry["kind"]
+    fig, ax = plt.subplots(figsize=(6.4, 3.4), dpi=90)
+    t = rec.t
+    cap = ""
+    if kind == "vertical_stiffness":
+        d, f = rec.columns["deflection"], rec.columns["force"]
+        ax.plot(d * 1e3, f / 1e3, ".", ms=2, label="record")
+        k = _value(res, "k_tot")
+        lo, hi = res["settings"]["linear_range_m"]
+        b = res["details"].get("intercept_N", 0.0) or 0.0
+        xs = np.linspace(lo, hi, 20)
+        ax.plot(xs * 1e3, (k * xs + b) / 1e3, "r-", lw=2, label="fit over the linear range")
+        ax.set_xlabel("deflection (mm)")
+        ax.set_ylabel("force (kN)")
+        cap = f"k_tot = {_fmt(k / 1e3)} kN/m over {lo * 1e3:.3g} to {hi * 1e3:.3g} mm"
+    else:
+        names = [c for c in rec.columns if c != "t"]
+        resp = names[-1]
+        y = rec.columns[resp]
+        ax.plot(t, y, lw=0.8, label=f"{resp} ({rec.units[resp] or '-'})")
+        st = res.get("settings", {})
+        det = res.get("details", {})
+        zeta = _value(res, "zeta") if "zeta" in res["values"] else _value(res, "zeta_vertical")
+        wn = _value(res, "omega_n")
+        if wn is None and _value(res, "f") is not None:
+            wn = 2 * math.pi * _value(res, "f")
+        t_rel = st.get("t_release_s", float(t[0]))
+        off = st.get("equilibrium_after_release", det.get("offset", float(np.median(y))))
+        if zeta is not None and wn is not None:
+            i0 = int(np.searchsorted(t, t_rel))
+            a0 = float(np.max(np.abs(y[i0:i0 + 50] - off))) if i0 < t.size else 0.0
+            te = t[i0:]
+            env = a0 * np.exp(-zeta * wn * (te - t_rel))
+            ax.plot(te, off + env, "r--", lw=1, label="fitted decay envelope")
+            ax.plot(te, off - env, "r--", lw=1)
+            ax.axhline(off, color="k", lw=0.6, label="fitted equilibrium")
+        if "hold_window_s" in st:
+            h0, h1 = st["hold_window_s"]
+            ax.axvspan(h0, h1, color="g", alpha=0.15, label="hold window")
+            ax.axvline(t_rel, color="g", lw=1)
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel(f"{resp} ({rec.units[resp] or '-'})")
+        picks = [f"{s} = {_fmt(v['value'])} {v['unit'] or ''}".strip()
+                 for s, v in res["values"].items()
+                 if s in ("k_tot", "k_btheta", "k_by", "k_bgamma", "k_l", "f", "zeta",
+                          "zeta_vertical", "omega_n")]
+        cap = ", ".join(picks)
+    ax.set_title(f"{kind} at {entry['load_N'] / 1e3:g} kN, {entry['pressure_Pa'] / 1e3:g} kPa",
+                 fontsize=9)
+    ax.legend(fontsize=7, loc="best")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, format="png")
+    plt.close(fig)
+    return cap
+
+
+def _parameter_figure(plt, comparison: list, sym: str, unit: str, path: Path) -> None:
+    fig, ax = plt.subplots(figsize=(5.0, 3.2), dpi=90)
+    pressures = sorted({c["pressure_Pa"] for c in comparison})
+    for k, p in enumerate(pressures):
+        rows = sorted((c for c in comparison if c["pressure_Pa"] == p and sym in c["parameters"]),
+                      key=lambda c: c["load_N"])
+        if not rows:
+            continue
+        loads = [c["load_N"] / 1e3 for c in rows]
+        ident = [c["parameters"][sym]["identified"] for c in rows]
+        ref = [c["parameters"][sym]["reference"] for c in rows]
+        color = f"C{k}"
+        ax.plot(loads, ident, "o-", color=color, label=f"identified, {p / 1e3:g} kPa")
+        if all(r is not None for r in ref):
+            ax.plot(loads, ref, "s--", mfc="none", color=color, label=f"reference, {p / 1e3:g} kPa")
+    ax.set_xlabel("load (kN)")
+    ax.set_ylabel(f"{sym} ({unit})")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, format="png")
+    plt.close(fig)
+
+
+def _audit_notes(campaign: dict, comparison: list) -> dict:
+    """``{(symbol, load_N, pressure_Pa): [finding kind: message]}`` for the reference values
+    that the audit of the study's tables flags (HLFS only)."""
+    if campaign.get("tire") != "hlfs":
+        return {}
+    import warnings
+
+    try:
+        from identify.audit import audit_tables
+    except ImportError:
+        return {}
+    from ..reference import hlfs
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ref = hlfs()
+        report = audit_tables()
+    notes = {}
+    for c in comparison:
+        for sym in c["parameters"]:
+            m = re.match(r"'([^']+)' of Table (\S+)", ref.field_source(sym))
+            if not m:
+                continue
+            found = report.covering(m.group(2), m.group(1), c["load_N"], c["pressure_Pa"] / 1e3)
+            if found:
+                notes[(sym, c["load_N"], c["pressure_Pa"])] = [
+                    f"{f.kind} (Table {m.group(2)} {m.group(1)}): {f.message}" for f in found]
+    return notes
+
+
+def write_report(out) -> dict:
+    """Write the report of the finished campaign in folder ``out``; returns the paths.
+
+    Raises
+    ------
+    ValueError
+        ``out`` is not a finished campaign (no identification.json or comparison.json).
+    ImportError
+        matplotlib is not installed (``pip install 'rigidring[plot]'``).
+    """
+    from ..records import read_record
+
+    out = Path(out)
+    need = [out / n for n in ("campaign.json", "identification.json", "comparison.json")]
+    missing = [p.name for p in need if not p.is_file()]
+    if missing:
+        raise ValueError(f"{out}: not a finished campaign (missing {', '.join(missing)}); run "
+                         "`rigidring campaign run --out DIR` to the end first")
+    campaign, ident, comparison = (json.loads(p.read_text()) for p in need)
+    plt = _plt()
+    rdir = out / "report"
+    img = rdir / "img"
+    img.mkdir(parents=True, exist_ok=True)
+    figures = []  # (section, title, file, caption)
+    for entry in ident:
+        rec = read_record(out / entry["record"])
+        name = Path(entry["record"]).stem + ".png"
+        cap = _record_figure(plt, rec, entry, img / name)
+        figures.append(("records", f"{entry['kind']}, {entry['load_N'] / 1e3:g} kN, "
+                        f"{entry['pressure_Pa'] / 1e3:g} kPa", name, cap))
+    symbols = {}
+    for c in comparison:
+        for s, v in c["parameters"].items():
+            symbols.setdefault(s, v["unit"])
+    for s, u in sorted(symbols.items()):
+        name = f"param_{s}.png"
+        _parameter_figure(plt, comparison, s, u, img / name)
+        figures.append(("parameters", f"{s} ({u})", name, "identified (solid) and reference "
+                        "(dashed) against load, one colour per pressure"))
+    notes = _audit_notes(campaign, comparison)
+    rows = []
+    for c in comparison:
+        for s, v in sorted(c["parameters"].items()):
+            rows.append((c["load_N"], c["pressure_Pa"], s, v["unit"], v["identified"],
+                         v["reference"], v["relative_difference"],
+                         notes.get((s, c["load_N"], c["pressure_Pa"]), [])))
+    title = (f"Campaign report: {campaign['tire']} on {campaign['soil']}, preset "
+             f"{campaign['preset']['name']}")
+    intro = (f"{len(campaign['tasks'])} tests over loads "
+             f"{', '.join(f'{x / 1e3:g}' for x in campaign['loads_N'])} kN and pressures "
+             f"{', '.join(f'{x / 1e3:g}' for x in campaign['pressures_Pa'])} kPa. "
+             f"{campaign['preset']['description']}")
+    md = [f"# {title}", "", intro, "", "## Records and picked values", ""]
+    for sec, t, name, cap in figures:
+        if sec == "records":
+            md += [f"### {t}", "", f"![{t}](img/{name})", "", cap, ""]
+    md += ["## Parameters against load and pressure", ""]
+    for sec, t, name, cap in figures:
+        if sec == "parameters":
+            md += [f"### {t}", "", f"![{t}](img/{name})", "", cap, ""]
+    md += ["## Identified vs reference", "",
+           "Reference: the tire's reference data set (HLFS: the study's tables). A mark "
+           "(audit) flags a reference value that the audit of the study's tables questions.", "",
+           "| load (kN) | pressure (kPa) | symbol | unit | identified | reference | "
+           "difference | audit |", "|---|---|---|---|---|---|---|---|"]
+    for ld, p, s, u, a, b, d, n in rows:
+        md.append(f"| {ld / 1e3:g} | {p / 1e3:g} | {s} | {u} | {_fmt(a)} | {_fmt(b)} | "
+                  f"{'-' if d is None else f'{100 * d:+.2f} %'} | "
+                  f"{'; '.join(n).replace('|', '/') if n else ''} |")
+    md_text = "\n".join(md) + "\n"
+    _atomic(rdir / "report.md", md_text.encode())
+    # HTML: the same content, images embedded
+    h = ["<!DOCTYPE html>", "<html lang='en'><head><meta charset='utf-8'>",
+         f"<title>{html.escape(title)}</title>",
+         "<style>body{font-family:sans-serif;max-width:60em;margin:2em auto;padding:0 1em}"
+         "table{border-collapse:collapse;font-size:0.85em}td,th{border:1px solid #ccc;"
+         "padding:0.2em 0.5em}td.audit{color:#a40}img{max-width:100%}</style></head><body>",
+         f"<h1>{html.escape(title)}</h1>", f"<p>{html.escape(intro)}</p>"]
+    for heading, sec in (("Records and picked values", "records"),
+                         ("Parameters against load and pressure", "parameters")):
+        h.append(f"<h2>{heading}</h2>")
+        for s2, t, name, cap in figures:
+            if s2 != sec:
+                continue
+            data = base64.b64encode((img / name).read_bytes()).decode()
+            h += [f"<h3>{html.escape(t)}</h3>",
+                  f"<img alt='{html.escape(t)}' src='data:image/png;base64,{data}'>",
+                  f"<p>{html.escape(cap)}</p>"]
+    h += ["<h2>Identified vs reference</h2>", "<table><tr><th>load (kN)</th><th>pressure (kPa)"
+          "</th><th>symbol</th><th>unit</th><th>identified</th><th>reference</th>"
+          "<th>difference</th><th>audit</th></tr>"]
+    for ld, p, s, u, a, b, d, n in rows:
+        h.append(f"<tr><td>{ld / 1e3:g}</td><td>{p / 1e3:g}</td><td>{s}</td><td>{u}</td>"
+                 f"<td>{_fmt(a)}</td><td>{_fmt(b)}</td>"
+                 f"<td>{'-' if d is None else f'{100 * d:+.2f} %'}</td>"
+                 f"<td class='audit'>{html.escape('; '.join(n))}</td></tr>")
+    # after load, the page records how many images decoded (read by the headless-browser test)
+    h += ["</table>",
+          "<script>window.addEventListener('load',function(){var im=document.images,n=0;"
+          "for(var i=0;i<im.length;i++){if(im[i].complete&&im[i].naturalWidth>0)n++;}"
+          "document.body.setAttribute('data-images-loaded',n+'/'+im.length);});</script>",
+          "</body></html>"]
+    _atomic(rdir / "report.html", ("\n".join(h) + "\n").encode())
+    return {"markdown": str(rdir / "report.md"), "html": str(rdir / "report.html"),
+            "images": sorted(str(p) for p in img.glob("*.png"))}
+
+
+def _atomic(path: Path, data: bytes) -> None:
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    tmp.write_bytes(data)
+    os.replace(tmp, path)
