@@ -11,12 +11,14 @@ import os
 
 import numba
 
-__all__ = ["njit_serial", "njit_parallel", "prange", "set_threads", "get_threads"]
+__all__ = ["njit_serial", "njit_parallel", "njit_inline", "prange", "set_threads", "get_threads"]
 
 CACHE = os.environ.get("RIGIDRING_NUMBA_CACHE", "1") != "0"
 
 njit_serial = numba.njit(cache=CACHE, fastmath=False, nogil=True)
 njit_parallel = numba.njit(parallel=True, cache=CACHE, fastmath=False, nogil=True)
+# For small scalar helpers called from a hot kernel: inlined at the Numba IR level.
+njit_inline = numba.njit(cache=CACHE, fastmath=False, nogil=True, inline="always")
 prange = numba.prange
 
 
