@@ -2,6 +2,7 @@
 settings (SI, defaults as in the reference study) with ``run(tire) -> dict`` returning a
 :class:`rigidring.records.Record` (``"record"``), the headline result and run statistics."""
 
+from .lateral import LateralStiffnessRig
 from .vertical import VerticalStiffnessRig
 
-__all__ = ["VerticalStiffnessRig"]
+__all__ = ["VerticalStiffnessRig", "LateralStiffnessRig"]

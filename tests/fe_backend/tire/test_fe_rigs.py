@@ -36,3 +36,28 @@ def test_vertical_stiffness_rig_closes_energy_and_gives_a_record_identify_reads(
     k = from_record(rec).value["k_tot"]
     assert k == pytest.approx(out["k_tot_N_per_m"], rel=0.10)
     assert 150e3 < k < 600e3
+
+
+def tiny_tire():
+    """A 24 x 8 tire without lugs (a few hundred elements): the rig machinery in seconds."""
+    from fe_backend.tire.mesh import MeshResolution, TireGeometry
+
+    return hlfs_tire(MeshResolution(n_theta=24, n_section=8),
+                     geometry=TireGeometry.hlfs(lug_count=0))
+
+
+def test_vertical_rig_on_a_tiny_tire_closes_energy_and_reaches_the_load():
+    """Rig machinery on a tiny mesh: inflation then pressing close the energy balance within
+    2 %, the ground force reaches the requested load, the deflection at that load is
+    positive and below the section height, and identify reads the record."""
+    rig = VerticalStiffnessRig(pressure_Pa=193e3, load_N=1500.0, inflation_s=0.008,
+                               settle_s=0.004, hold_s=0.005, press_speed_m_per_s=0.4)
+    out = rig.run(tiny_tire())
+    run = out["run"]
+    assert run["reached_load"]
+    assert max(run["energy_balance_error_inflation_1"],
+               run["energy_balance_error_loading_1"]) < 0.02
+    assert 0.0 < run["max_deflection_m"] < 0.2
+    from identify.procedures import from_record
+
+    assert from_record(out["record"]).value["k_tot"] > 0
