@@ -9,6 +9,7 @@ on a rigid floor is stiffer, the penalty contact and a coarse plate edge are sof
 import math
 
 import numpy as np
+import pytest
 
 from identify.soil import bekker_fit
 
@@ -39,3 +40,25 @@ def test_elastic_bed_gives_bekker_n_one_and_sneddon_order_stiffness(tmp_path):
     back = read_record(csv_path)
     np.testing.assert_allclose(back.columns["pressure"], p)
     assert back.rig["plate_radius_m"] == 0.15
+
+
+@pytest.mark.slow
+def test_weightless_cohesive_bed_bearing_capacity_shield():
+    """Plasticity check of the plate rig: a weightless, purely cohesive bed (phi = 0, the
+    Drucker-Prager cone becomes a von Mises cylinder sqrt(J2) = c, which coincides with Tresca
+    in plane strain) under a smooth rigid circular plate fails at the limit pressure
+    q = 5.69 c (Shield 1955, smooth circular punch on a Tresca half-space; Prandtl's strip is
+    5.14 c). Coarse preset (40 mm spacing, plate radius 3.75 spacings), 800 mm quarter box:
+    the mean pressure over the last third of a 20 mm push is within 10 % of 5.69 c
+    (measured 5.20 c, -8.6 %, 87 s on one thread under load)."""
+    c = 10e3
+    card = SoilCard(1440.0, 17e6, 7e6, c, 0.0, 0.0, name="von_mises")
+    rig = PressureSinkageRig(card, spacing=0.04, max_sinkage=0.02, plate_speed=0.1,
+                             settle_time=0.01, max_pressure=1e9,
+                             settings={"gravity": (0.0, 0.0, 0.0)})
+    rec = rig.run()
+    p = rec.columns["pressure"]
+    plateau = p[2 * p.size // 3:].mean()
+    assert abs(plateau / (5.69 * c) - 1.0) < 0.10, plateau / c
+    # a limit load: the last third varies by less than 5 % while the plate moves 6.7 mm
+    assert np.ptp(p[2 * p.size // 3:]) < 0.05 * plateau
