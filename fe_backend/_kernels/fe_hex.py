@@ -214,7 +214,8 @@ def _mooney_rivlin_scalar(f00, f01, f02, f10, f11, f12, f20, f21, f22, C10, C01,
     i01 = (c02 * c12 - c01 * c22) / detC
     i02 = (c01 * c12 - c02 * c11) / detC
     i12 = (c01 * c02 - c00 * c12) / detC
-    j23 = abs(J) ** (-2.0 / 3.0)
+    j13 = 1.0 / np.cbrt(abs(J))
+    j23 = j13 * j13
     j43 = j23 * j23
     a1 = 2.0 * C10 * j23
     a2 = 2.0 * C01 * j43

@@ -90,7 +90,7 @@ class LateralStiffnessRig:
         k_l = self.lateral_force_N / y_hold if y_hold != 0 else float("nan")
         cols = {"t_s": h["t_s"], "force_N": h["force_N"], "y_m": h["y_m"],
                 "ground_fz_N": h["ground_fz_N"], "ground_fy_N": h["ground_fy_N"]}
-        rig = {k: v for k, v in asdict(self).items() if v is not None}
+        rig = {k: v for k, v in asdict(self).items() if v is not None and k != "threads"}
         rig["mass_kg"] = float(s.body_mass)
         rig["sidewall_alpha_per_s"] = sess.alpha_sw
         rig["mesh"] = asdict(tire.mesh.resolution)

@@ -183,7 +183,7 @@ class VerticalStiffnessRig:
                "sidewall_alpha_per_s": alpha_sw,
                "reached_load": state["t_stop"] is not None,
                "max_deflection_m": float(deflection.max())}
-        rig = {k: v for k, v in asdict(self).items() if v is not None}
+        rig = {k: v for k, v in asdict(self).items() if v is not None and k != "threads"}
         rig["sidewall_alpha_per_s"] = alpha_sw
         rig["mesh"] = asdict(mesh.resolution)
         condition = {"load_N": self.load_N, "pressure_Pa": self.pressure_Pa,

@@ -51,7 +51,7 @@ def test_vertical_rig_on_a_tiny_tire_closes_energy_and_reaches_the_load():
     2 %, the ground force reaches the requested load, the deflection at that load is
     positive and below the section height, and identify reads the record."""
     rig = VerticalStiffnessRig(pressure_Pa=193e3, load_N=1500.0, inflation_s=0.008,
-                               settle_s=0.004, hold_s=0.005, press_speed_m_per_s=0.4)
+                               settle_s=0.004, hold_s=0.005, press_speed_m_per_s=0.4, threads=1)
     out = rig.run(tiny_tire())
     run = out["run"]
     assert run["reached_load"]
