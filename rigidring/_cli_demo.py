@@ -1,0 +1,143 @@
+"""``rigidring demo``: the main job, end to end, small enough to finish in a few minutes.
+
+The demo grows with the pipeline. Today it:
+
+1. loads the HLFS reference tables shipped in the package;
+2. audits them (``identify.audit``) and counts the findings by kind;
+3. runs a small campaign (``rigidring.campaign``, preset ``rigid-ring-smoke``): virtual tests
+   simulated with the rigid-ring model from the reference parameters with seeded noise, stored,
+   identified by ``identify.procedures``, derived into tables and ``.tir`` files, compared with
+   the parameters that made them;
+4. linearises the tire at the first condition and lists its modes;
+5. diagnoses one simulated free-decay record (``identify.diagnose``): on this linear model the
+   right answer is ``none``.
+
+Only argparse is imported at start-up.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "demo", help="run the main job end to end on a small case (a few minutes)",
+        description="Audit the HLFS reference tables, run a small virtual-test campaign "
+        "(simulate, store, identify, derive tables and .tir files), list the tire's modes and "
+        "diagnose a free-decay record. Outputs go to --out.")
+    p.add_argument("--out", default="rigidring-demo", metavar="DIR",
+                   help="output folder (default ./rigidring-demo); a rerun resumes from its "
+                   "store")
+    p.add_argument("--loads-N", type=float, nargs="+", default=[6000.0], metavar="N",
+                   help="vertical loads in N (default 6000)")
+    p.add_argument("--pressures-kPa", type=float, nargs="+", default=[103.0, 193.0],
+                   metavar="KPA", help="inflation pressures in kPa (default 103 193)")
+    p.add_argument("--jobs", type=int, default=None, metavar="N",
+                   help="worker processes (default: all cores)")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON on stdout")
+    p.set_defaults(handler=_demo)
+
+
+def _say(args, text: str) -> None:
+    # Progress goes to stderr so that --json output stays clean.
+    print(text, file=sys.stderr if args.json else sys.stdout, flush=True)
+
+
+def _demo(args) -> int:
+    import json
+    import warnings
+    from collections import Counter
+    from pathlib import Path
+
+    from rigidring.cli import print_json
+
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    summary: dict = {"out": str(out)}
+    t0 = time.perf_counter()
+
+    from rigidring.reference import hlfs
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the loader's notes on the study's unit slips
+        ref = hlfs()
+    summary["reference"] = {"loads_N": [float(x) for x in ref.loads_N],
+                            "pressures_Pa": [float(x) for x in ref.pressures_Pa]}
+    _say(args, f"[1/5] reference tables: {len(ref.loads_N)} loads x {len(ref.pressures_Pa)} "
+               "pressures")
+
+    from identify.audit import audit_tables
+
+    audit = audit_tables().to_dict()
+    kinds = Counter(f["kind"] for f in audit["findings"])
+    summary["audit"] = {"checked": audit["checked"], "findings": len(audit["findings"]),
+                        "by_kind": dict(sorted(kinds.items()))}
+    _say(args, f"[2/5] audit of the reference tables: {audit['checked']} relations checked, "
+               f"{len(audit['findings'])} findings "
+               + ", ".join(f"{k} {n}" for k, n in sorted(kinds.items())))
+
+    from rigidring.campaign.runner import Campaign, run_campaign
+
+    campaign = Campaign(tire="hlfs", soil="clayey_loam", preset="rigid-ring-smoke",
+                        out=out / "campaign", loads_N=args.loads_N,
+                        pressures_Pa=[p * 1e3 for p in args.pressures_kPa])
+    run = run_campaign(campaign, jobs=args.jobs, quiet=args.json).as_dict()
+    if run["failed"]:
+        summary["campaign"] = run
+        _say(args, f"campaign: {run['failed']} task(s) failed; see {run['log']}")
+        if args.json:
+            print_json(summary)
+        return 1
+    comparison = json.loads(Path(run["outputs"]["comparison"]).read_text())
+    summary["campaign"] = {"tasks": run["total"], "ran": run["ran"], "cached": run["cached"],
+                           "wall_s": run["wall_s"], "outputs": run["outputs"],
+                           "comparison": comparison}
+    _say(args, f"[3/5] campaign: {run['total']} virtual tests ({run['ran']} run, "
+               f"{run['cached']} from the store) in {run['wall_s']:.1f} s; tables and .tir in "
+               f"{campaign.out}")
+    for cond in comparison:
+        diffs = {s: v["relative_difference"] for s, v in cond["parameters"].items()}
+        close = sorted(s for s, d in diffs.items() if abs(d) <= 0.01)
+        far = ", ".join(f"{s} {100 * d:+.0f} %" for s, d in sorted(diffs.items())
+                        if abs(d) > 0.01)
+        _say(args, f"      {cond['load_N']:g} N, {cond['pressure_Pa'] / 1e3:g} kPa: within 1 % "
+                   f"of the generating parameters: {', '.join(close)}"
+                   + (f"; differ: {far}" if far else ""))
+
+    from rigidring import linear
+    from rigidring.model import RigidRingModel
+
+    load, pres = args.loads_N[0], args.pressures_kPa[0] * 1e3
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        params = ref.params(load, pres, ground="rigid")
+    model = RigidRingModel(params, rim="fixed")
+    x0, u0 = model.steady_state(load)
+    modes = [{"name": m.name, "frequency_Hz": m.frequency_Hz, "damping_ratio": m.damping_ratio}
+             for m in linear.modes(linear.linearize(model, x0, u0), model)
+             if m.frequency_Hz > 0]
+    summary["modes"] = {"load_N": load, "pressure_Pa": pres, "modes": modes}
+    _say(args, f"[4/5] modes at {load:g} N, {pres / 1e3:g} kPa (rim fixed, on the ground): "
+               + "; ".join(f"{m['name']} {m['frequency_Hz']:.1f} Hz" for m in modes))
+
+    from identify.diagnose import diagnose_free_decay
+    from rigidring.records import read_record
+
+    rec_dir = Path(run["outputs"]["records"])
+    decay = sorted(rec_dir.glob("vertical_free_decay*.csv"))[0]
+    rec = read_record(decay)
+    signal = next(v for k, v in rec.columns.items() if k != "t")
+    diag = diagnose_free_decay(rec.columns["t"], signal)
+    diag = diag.as_dict() if hasattr(diag, "as_dict") else diag
+    summary["diagnosis"] = {"record": str(decay), "effect": diag["effect"],
+                            "evidence": diag["evidence"]}
+    _say(args, f"[5/5] diagnosis of {decay.name}: {diag['effect']} ({diag['evidence']})")
+
+    summary["wall_s"] = time.perf_counter() - t0
+    (out / "demo_summary.json").write_text(json.dumps(summary, indent=2, default=float))
+    _say(args, f"done in {summary['wall_s']:.1f} s; summary in {out / 'demo_summary.json'}")
+    if args.json:
+        print_json(json.loads(json.dumps(summary, default=float)))
+    return 0
