@@ -17,8 +17,9 @@ Layout (under the store's root)::
     failed/<key>.json             a failed task: {"error", "traceback", "host", "pid", "time"}
     events.jsonl                  one line per task start / finish / failure (for audits)
 
-Writes are atomic: an entry is built in ``tmp/`` and renamed into ``entries/`` in one
-``os.replace``; the manifest is written last inside it. An entry is *used* only if
+Writes are atomic: an entry is built in ``tmp/<key>.<host>.<pid>.<random>/`` and renamed into
+``entries/`` in one ``os.replace``; the manifest is written last inside it. Folders left in
+``tmp/`` by a killed writer are removed by :meth:`Store.clean_tmp`. An entry is *used* only if
 :meth:`Store.verify` passes: the manifest parses, its ``input_hash`` is the key, the stored
 inputs hash to the key, and every listed file exists with the listed size and SHA-256. Anything
 else (a truncated or edited file, an edited hash, a missing manifest) makes the entry *corrupt*:
@@ -298,7 +299,7 @@ class Store:
         if key is not None and key != k:
             raise StoreError(f"key {key} is not the hash of the inputs ({k})")
         t0 = time.perf_counter()
-        tmp = self.root / "tmp" / f"{k}.{uuid.uuid4().hex}"
+        tmp = self.root / "tmp" / f"{k}.{self.host}.{os.getpid()}.{uuid.uuid4().hex}"
         tmp.mkdir()
         try:
             produce(tmp)
@@ -325,6 +326,24 @@ class Store:
             raise
         self._failed_path(k).unlink(missing_ok=True)
         return final
+
+    def clean_tmp(self) -> list[str]:
+        """Remove the temporary folders left by writers that died (this host, pid gone);
+        returns their names. Folders of live writers and of other hosts are kept."""
+        removed = []
+        for p in (self.root / "tmp").iterdir():
+            parts = p.name.split(".")
+            if p.name.startswith("trash."):
+                owner_dead = True
+            elif len(parts) >= 4 and parts[-2].isdigit():
+                host, pid = ".".join(parts[1:-2]), int(parts[-2])
+                owner_dead = host == self.host and not _pid_alive(pid)
+            else:
+                owner_dead = False
+            if owner_dead:
+                shutil.rmtree(p, ignore_errors=True) if p.is_dir() else p.unlink(missing_ok=True)
+                removed.append(p.name)
+        return removed
 
     # ------------------------------------------------------------------ claims
     def claim(self, key: str) -> bool:

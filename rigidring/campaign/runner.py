@@ -286,6 +286,8 @@ def run_campaign(campaign: Campaign, *, jobs: int | None = None, scheduler=None,
     log, handler, log_path = _logger(out)
     summary = RunSummary(log=str(log_path))
     try:
+        for name in store.clean_tmp():
+            log.info("removed a partial write left by a dead process: store/tmp/%s", name)
         _write_json(out / "campaign.json", campaign.definition())
         tasks = campaign.tasks()
         summary.total = len(tasks)

@@ -129,18 +129,24 @@ def test_killed_campaign_resumes_and_reruns_only_unfinished(reference, tmp_path)
 
 
 def test_dask_local_cluster_gives_identical_tables(reference, tmp_path):
-    """The same campaign sent to a dask.distributed LocalCluster (in-process, one worker
-    thread) writes the same tables, .tir files and records as the local pool."""
+    """The same campaign sent to a dask.distributed LocalCluster on TCP loopback (one worker,
+    one thread, in this process), by its ``tcp://127.0.0.1:PORT`` address as
+    ``--scheduler`` takes it, writes the same tables, .tir files and records as the local
+    process pool."""
     distributed = pytest.importorskip(
         "dask.distributed", reason="dask.distributed not installed (extra 'distributed')")
     ref_out, _ = reference
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
-                                  dashboard_address=None) as cluster, \
-            distributed.Client(cluster) as client:
-        summary = run_campaign(_campaign(tmp_path / "dask"), scheduler=client, quiet=True,
+                                  protocol="tcp", host="127.0.0.1", scheduler_port=0,
+                                  dashboard_address=None) as cluster:
+        address = cluster.scheduler_address
+        assert address.startswith("tcp://127.0.0.1:")
+        summary = run_campaign(_campaign(tmp_path / "dask"), scheduler=address, quiet=True,
                                report=False)
     assert len(summary.ran) == 16 and not summary.failed
     assert _files(tmp_path / "dask") == _files(ref_out)
+    log = Path(summary.log).read_text()
+    assert f"dask scheduler {address}, 1 workers" in log
 
 
 def test_tampered_entries_are_detected_and_rerun(reference, tmp_path):

@@ -134,3 +134,24 @@ def test_claims_live_and_stale(tmp_path):
 def test_bad_key_is_refused(tmp_path):
     with pytest.raises(StoreError, match="SHA-256 hex digest"):
         Store(tmp_path).entry_dir("../etc")
+
+
+def test_partial_write_of_a_killed_writer_is_cleaned(tmp_path):
+    """A writer SIGKILLed inside put() leaves its temporary folder and no entry: the key is
+    missing (never half-visible), and clean_tmp() removes the folder of the dead pid only."""
+    key = input_hash(INPUTS)
+    code = ("import os, sys, signal; from rigidring.store import Store\n"
+            "def produce(d):\n"
+            "    (d / 'a.csv').write_text('t_s\\n0\\n')\n"
+            "    os.kill(os.getpid(), signal.SIGKILL)\n"
+            f"Store(sys.argv[1]).put({INPUTS!r}, produce)\n")
+    res = subprocess.run([sys.executable, "-c", code, str(tmp_path)])
+    assert res.returncode == -9
+    store = Store(tmp_path)
+    assert store.status([key])[0].state == "missing"
+    left = list((tmp_path / "tmp").iterdir())
+    assert len(left) == 1
+    live = tmp_path / "tmp" / f"{key}.{store.host}.{os.getpid()}.abc"
+    live.mkdir()
+    assert store.clean_tmp() == [left[0].name]
+    assert [p.name for p in (tmp_path / "tmp").iterdir()] == [live.name]
