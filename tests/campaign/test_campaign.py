@@ -262,3 +262,68 @@ def test_report_loads_in_headless_chromium(reference, tmp_path):
     m = re.search(r'data-images-loaded="(\d+)/(\d+)"', res.stdout)
     assert m, res.stderr[-2000:]
     assert m.group(1) == m.group(2) and int(m.group(2)) > 16
+
+
+def test_task_claimed_by_a_live_process_is_waited_for(reference, tmp_path):
+    """A test claimed by another live process is not run twice: the campaign waits while the
+    claimant lives, and takes the task over once the claim is stale (the claimant died
+    without storing a result)."""
+    ref_out, _ = reference
+    out = tmp_path / "claimed"
+    shutil.copytree(ref_out, out)
+    store = Store(out / "store")
+    key = _campaign(out).tasks()[5].key
+    shutil.rmtree(store.entry_dir(key))
+    code = ("import sys, time; from rigidring.store import Store; "
+            "assert Store(sys.argv[1]).claim(sys.argv[2]); print('claimed', flush=True); "
+            "time.sleep(2.0)")
+    holder = subprocess.Popen([sys.executable, "-c", code, str(out / "store"), key],
+                              stdout=subprocess.PIPE, text=True)
+    try:
+        assert holder.stdout.readline().strip() == "claimed"
+        assert store.status([key])[0].state == "running"
+        t0 = time.monotonic()
+        summary = run_campaign(_campaign(out), jobs=1, quiet=True, report=False)
+        waited = time.monotonic() - t0
+    finally:
+        holder.wait()
+        holder.stdout.close()
+    assert summary.ran == [key] and summary.cached == 15
+    assert waited > 1.0
+    assert "claimed by another live process: waiting" in Path(summary.log).read_text()
+    assert _files(out) == _files(ref_out)
+
+
+def test_pool_workers_exit_when_the_campaign_is_killed(tmp_path):
+    """SIGKILL of the campaign process alone (not its group): its pool workers notice the
+    parent is gone and exit within a few seconds instead of lingering."""
+    out = tmp_path / "orphans"
+    driver = _DRIVER.replace("jobs=1", "jobs=2")
+    proc = subprocess.Popen([sys.executable, "-c", driver, str(out), CODE],
+                            env={**os.environ, "NUMBA_NUM_THREADS": "1"},
+                            start_new_session=True, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    events = out / "store" / "events.jsonl"
+    workers: set = set()
+    deadline = time.monotonic() + 120
+    try:
+        while time.monotonic() < deadline and len(workers) < 2 and proc.poll() is None:
+            if events.is_file():
+                workers = {int(e["worker"].rsplit(":", 1)[1]) for e in Store(out / "store")
+                           .events() if e["event"] == "done"}
+            time.sleep(0.02)
+        assert workers, "no test finished on a pool worker"
+        os.kill(proc.pid, signal.SIGKILL)
+        proc.wait()
+        t0 = time.monotonic()
+        alive = set(workers)
+        while alive and time.monotonic() - t0 < 10:
+            alive = {p for p in alive if Path(f"/proc/{p}").exists()
+                     and "Z" not in Path(f"/proc/{p}/stat").read_text().rsplit(")", 1)[1][:3]}
+            time.sleep(0.1)
+        assert not alive, f"pool workers {alive} outlived the killed campaign"
+    finally:
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
