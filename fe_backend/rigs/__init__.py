@@ -2,7 +2,8 @@
 settings (SI, defaults as in the reference study) with ``run(tire) -> dict`` returning a
 :class:`rigidring.records.Record` (``"record"``), the headline result and run statistics."""
 
+from .belt import BeltStepReleaseRig
 from .lateral import LateralStiffnessRig
 from .vertical import VerticalStiffnessRig
 
-__all__ = ["VerticalStiffnessRig", "LateralStiffnessRig"]
+__all__ = ["VerticalStiffnessRig", "LateralStiffnessRig", "BeltStepReleaseRig"]

@@ -61,3 +61,26 @@ def test_vertical_rig_on_a_tiny_tire_closes_energy_and_reaches_the_load():
     from identify.procedures import from_record
 
     assert from_record(out["record"]).value["k_tot"] > 0
+
+
+@pytest.mark.parametrize("mode,symbol", [
+    ("rotational", "k_btheta"),
+    pytest.param("camber", "k_bgamma", marks=pytest.mark.slow)])
+def test_belt_step_release_on_a_tiny_tire_closes_energy_and_identifies(mode, symbol):
+    """Rim held, belt loaded by a pure moment (about y, or about x by opposite lateral forces
+    at top and bottom), held and released: the energy balance closes within 2 %, the belt
+    turns the way the moment turns it (positive steady response for a positive moment), and
+    identify finds a positive stiffness within 30 % of the rig's static moment/angle ratio
+    (identify uses the released oscillation, the rig the held state)."""
+    from identify.procedures import from_record
+
+    from fe_backend.rigs import BeltStepReleaseRig
+
+    rig = BeltStepReleaseRig(mode=mode, inflation_s=0.006, settle_s=0.003, ramp_s=0.006,
+                             hold_s=0.02, release_s=0.04 if mode == "rotational" else 0.08,
+                             threads=1)
+    out = rig.run(tiny_tire())
+    assert out["run"]["energy_balance_error_1"] < 0.02
+    assert out["run"]["steady_response"] > 0 and out["stiffness"] > 0
+    k = from_record(out["record"]).value[symbol]
+    assert k == pytest.approx(out["stiffness"], rel=0.3)
