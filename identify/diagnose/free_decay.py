@@ -288,11 +288,11 @@ def _fit_ode(kind, tau, y, mask, starts, scale):
             return resid(zs)
 
         sol = optimize.least_squares(resid_state, z0[free], bounds=(lo[free], hi[free]),
-                                     method="trf", max_nfev=100)
+                                     method="trf", max_nfev=100, tr_solver="lsmr")
         zs[free] = sol.x
         sol = optimize.least_squares(resid, zs.copy(), bounds=(lo, hi), method="trf",
                                      x_scale=np.array([0.01, 0.01, 0.01, 0.05, 0.05, 0.01]),
-                                     max_nfev=400)
+                                     max_nfev=400, tr_solver="lsmr")
         rss = float(np.sum(sol.fun ** 2)) * scale[1] ** 2
         if best is None or rss < best[0]:
             best = (rss, sol.x)

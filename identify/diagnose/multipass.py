@@ -253,6 +253,7 @@ def predict_multipass(rows, pass_number: int, *, n_exponent=0.5, plate_sinkage_m
             rigid = info["ground_pressure_Pa"] < p * 1e3
             preds.append({"load_N": w, "pressure_kPa": p, "pass": int(pass_number),
                           "rrc_baseline": rb, "rrc_extended": re_,
+                          "wheel_depth_extended_m": info["wheel_depth_m"],
                           "rigid_wheel_valid": bool(rigid)})
     return {"predictions": preds, "model": {
         "baseline": "rigid wheel on a Bekker soil without memory: every pass like the first",
