@@ -28,6 +28,17 @@ Load-dependent parameters (``KERNEL_SYMBOLS`` of :mod:`vehicle.tires`) are inter
 in the vertical load of the previous step from arrays ``tab_loads``, ``tab`` (the pressure was
 fixed when the arrays were built).
 
+Layers (as in FBPIC): scalar functions (:func:`interp_load`, :func:`grid_depth`,
+:func:`soil_pressure`, :func:`janosi_factor`, :func:`profile_envelope`, :func:`soil_contact`,
+:func:`write_rut`), the per-step loop over wheels :func:`tire_forces`, and the compiled step
+loop :func:`run_steps`; :class:`vehicle.sim.TractorSim` owns the arrays.
+
+Simplifications (stated, not hidden): the residual deflection on flat ground and soil is taken
+along the vertical (camber changes it to second order only); the deflected tire meets the soil
+as a circle of radius ``R`` through its contact point (no flat patch); the effective rolling
+radius is ``R - deflection / 3``; lateral soil bulldozing is not modelled; the soil's own
+rebound on unloading is neglected (plastic soil).
+
 References
 ----------
 Bekker, M.G. (1956). Theory of Land Locomotion. University of Michigan Press.
@@ -200,6 +211,117 @@ def _soil_load(zw, e, R, xs, wgt, sdep, k_eq, n, k_u, out):
 
 
 @njit_serial
+def profile_envelope(prof, x0, dx, cx, cy, cz, ax, ay, R):
+    """Rigid-wheel envelope of a road profile: the profile point nearest to the belt centre
+    (cx, cy, cz) within +-0.95 R along the wheel heading (horizontal, ``axis x z``).
+
+    Returns
+    -------
+    defl : float (m)
+        ``R`` minus the distance to that point (penetration of the belt circle).
+    nx, ny, nz : float
+        Unit vector from that point to the centre (contact normal).
+    """
+    hx = ay
+    hy = -ax
+    hn = math.sqrt(hx * hx + hy * hy)
+    hx /= hn
+    hy /= hn
+    best = -1e9
+    bx = cx
+    by = cy
+    bz = 0.0
+    for j in range(N_PROFILE):
+        s = R * 0.95 * (2.0 * j / (N_PROFILE - 1) - 1.0)
+        px = cx + s * hx
+        py = cy + s * hy
+        pz = profile_height(prof, x0, dx, px)
+        pen = R - math.sqrt((cx - px) ** 2 + (cy - py) ** 2 + (cz - pz) ** 2)
+        if pen > best:
+            best = pen
+            bx = px
+            by = py
+            bz = pz
+    dist = R - best
+    if dist > 1e-9:
+        return best, (cx - bx) / dist, (cy - by) / dist, (cz - bz) / dist
+    return best, 0.0, 0.0, 1.0
+
+
+@njit_serial
+def soil_contact(grid, tp, cx, cy, e, R, width, hx, hy, qx, qy, z_prev, k_vr, xs, wgt, sdep,
+                 res):
+    """Contact depth ``z`` (m below the original surface) of a tire whose undeformed circle
+    reaches depth ``e``, on Bekker soil with the rut grid: the root of
+    ``k_vr (e - z) = W(z)`` (residual spring in series with the soil), by Newton from the last
+    step's depth, safeguarded by bisection inside the bracket found so far (g(e) >= 0).
+
+    The soil is sampled along the tread (heading (hx, hy), lateral (qx, qy), horizontal unit
+    vectors) over +-1.05 sqrt(2 R e), the rut depth at each sample the mean over ``N_LINES``
+    points across the width. ``res`` receives :func:`_soil_load` at the returned depth.
+    """
+    k_eq = tp[P_KC] / width + tp[P_KPHI]
+    nexp = tp[P_N]
+    k_u = tp[P_KU]
+    Lh = 1.05 * math.sqrt(2.0 * R * max(e, 1e-4))
+    dxs = Lh / N_HALF
+    for j in range(2 * N_HALF + 1):
+        xs[j] = (j - N_HALF) * dxs
+        wgt[j] = (dxs if 0 < j < 2 * N_HALF else 0.5 * dxs) * width
+        acc_s = 0.0
+        for li in range(N_LINES):
+            yo = width * (li - 0.5 * (N_LINES - 1)) / N_LINES
+            px = cx + xs[j] * hx + yo * qx
+            py = cy + xs[j] * hy + yo * qy
+            acc_s += grid_depth(grid, tp[P_GX0], tp[P_GY0], tp[P_GDX], px, py)
+        sdep[j] = acc_s / N_LINES
+    z = min(z_prev, e)
+    _soil_load(z, e, R, xs, wgt, sdep, k_eq, nexp, k_u, res)
+    g = res[0] - k_vr * (e - z)
+    hi = e
+    lo = -1e9
+    for it in range(30):
+        if g > 0.0:
+            hi = z
+        else:
+            lo = z
+        step = g / (res[1] + k_vr)
+        # 0.1 um in depth: a force residual below k_vr * 1e-7 m (< 0.1 N)
+        if abs(step) < 1e-7:
+            break  # res holds the values at z
+        zn = z - step
+        if zn >= hi or zn <= lo:
+            zn = 0.5 * (lo + hi)
+        z = zn
+        _soil_load(z, e, R, xs, wgt, sdep, k_eq, nexp, k_u, res)
+        g = res[0] - k_vr * (e - z)
+    return z
+
+
+@njit_serial
+def write_rut(grid, tp, cx, cy, hx, hy, qx, qy, width, R, z):
+    """Rut memory: the cells under the tread (within one cell ahead and behind the contact
+    centre) are left at the tire's depth ``z - x^2/2R`` where that is deeper than before."""
+    gdx = tp[P_GDX]
+    inv_gdx = 1.0 / gdx
+    # spacing <= one cell, so every cell under the tread is reached
+    nlat = int(math.ceil(width / gdx)) + 1
+    gnx, gny = grid.shape
+    for li in range(nlat):
+        yo = -0.5 * width + width * li / max(nlat - 1, 1)
+        for s3 in range(-1, 2):
+            xo = s3 * gdx
+            px = cx + xo * hx + yo * qx
+            py = cy + xo * hy + yo * qy
+            gi = int(math.floor((px - tp[P_GX0]) * inv_gdx + 0.5))
+            gj = int(math.floor((py - tp[P_GY0]) * inv_gdx + 0.5))
+            if 0 <= gi < gnx and 0 <= gj < gny:
+                zz = z - xo * xo / (2.0 * R)
+                if zz > grid[gi, gj]:
+                    grid[gi, gj] = zz
+
+
+@njit_serial
 def tire_forces(xpos, xipos, xmat, cvel, subtree_com, xfrc, ctrl, wi, wc, tab_loads, tab, ws,
                 wo, tp, prof, grid, vc, vi):
     """Contact forces of all wheels and the vehicle inputs, for one MuJoCo step.
@@ -282,34 +404,8 @@ def tire_forces(xpos, xipos, xmat, cvel, subtree_com, xfrc, ctrl, wi, wc, tab_lo
         defl = 0.0
         Fz = 0.0
         if kind == PROFILE:
-            # rigid-wheel envelope: nearest profile point to the belt centre in the wheel plane
-            hx = ay * 1.0  # heading = axis x z  -> (ay, -ax, 0)
-            hy = -ax
-            hn = math.sqrt(hx * hx + hy * hy)
-            hx /= hn
-            hy /= hn
-            best = -1e9
-            bx = cx
-            by = cy
-            bz = 0.0
-            for j in range(N_PROFILE):
-                s = R * 0.95 * (2.0 * j / (N_PROFILE - 1) - 1.0)
-                px = cx + s * hx
-                py = cy + s * hy
-                pz = profile_height(prof, tp[P_PX0], tp[P_PDX], px)
-                dist = math.sqrt((cx - px) ** 2 + (cy - py) ** 2 + (cz - pz) ** 2)
-                pen = R - dist
-                if pen > best:
-                    best = pen
-                    bx = px
-                    by = py
-                    bz = pz
-            defl = best
-            dist = R - best
-            if dist > 1e-9:
-                nx = (cx - bx) / dist
-                ny = (cy - by) / dist
-                nz = (cz - bz) / dist
+            defl, nx, ny, nz = profile_envelope(prof, tp[P_PX0], tp[P_PDX], cx, cy, cz, ax, ay,
+                                                R)
             rate = -(vx * nx + vy * ny + vz * nz)
             Fz = vertical_contact_force(defl, rate, k_vr, c_vr)
         elif kind == FLAT:
@@ -329,52 +425,14 @@ def tire_forces(xpos, xipos, xmat, cvel, subtree_com, xfrc, ctrl, wi, wc, tab_lo
         if kind == SOIL:
             # depth of the undeformed belt circle's bottom below the original surface
             e = R - (cz - tp[P_H0])
-            k_eq = tp[P_KC] / width + tp[P_KPHI]
-            nexp = tp[P_N]
-            k_u = tp[P_KU]
-            Lh = 1.05 * math.sqrt(2.0 * R * max(e, 1e-4))
-            dxs = Lh / N_HALF
-            for j in range(2 * N_HALF + 1):
-                xs[j] = (j - N_HALF) * dxs
             hxn = math.sqrt(ex * ex + ey * ey)
             hx = ex / hxn
             hy = ey / hxn
             lxn = math.sqrt(lx * lx + ly * ly)
             qx = lx / lxn
             qy = ly / lxn
-            # one line of samples along the tread; the rut depth at each is the mean over
-            # N_LINES points across the tread width
-            for j in range(2 * N_HALF + 1):
-                wgt[j] = (dxs if 0 < j < 2 * N_HALF else 0.5 * dxs) * width
-                acc_s = 0.0
-                for li in range(N_LINES):
-                    yo = width * (li - 0.5 * (N_LINES - 1)) / N_LINES
-                    px = cx + xs[j] * hx + yo * qx
-                    py = cy + xs[j] * hy + yo * qy
-                    acc_s += grid_depth(grid, tp[P_GX0], tp[P_GY0], tp[P_GDX], px, py)
-                sdep[j] = acc_s / N_LINES
-            # k_vr (e - z) = W(z): Newton on the increasing g(z) from the last step's depth,
-            # safeguarded by bisection inside the bracket found so far (g(e) >= 0)
-            z = min(ws[w, S_Z], e)
-            _soil_load(z, e, R, xs, wgt, sdep, k_eq, nexp, k_u, res)
-            g = res[0] - k_vr * (e - z)
-            hi = e
-            lo = -1e9
-            for it in range(30):
-                if g > 0.0:
-                    hi = z
-                else:
-                    lo = z
-                step = g / (res[1] + k_vr)
-                # 0.1 um in depth: a force residual below k_vr * 1e-7 m (< 0.1 N)
-                if abs(step) < 1e-7:
-                    break  # res holds the values at z
-                zn = z - step
-                if zn >= hi or zn <= lo:
-                    zn = 0.5 * (lo + hi)
-                z = zn
-                _soil_load(z, e, R, xs, wgt, sdep, k_eq, nexp, k_u, res)
-                g = res[0] - k_vr * (e - z)
+            z = soil_contact(grid, tp, cx, cy, e, R, width, hx, hy, qx, qy, ws[w, S_Z], k_vr,
+                             xs, wgt, sdep, res)
             Fz = res[0]
             H = res[2]
             lc = res[3]
@@ -382,24 +440,7 @@ def tire_forces(xpos, xipos, xmat, cvel, subtree_com, xfrc, ctrl, wi, wc, tab_lo
             sink = z
             ws[w, S_Z] = z
             if tp[P_WRITE] > 0.0 and Fz > 0.0:
-                # rut memory: the soil under the tread is left at the tire's depth
-                gdx = tp[P_GDX]
-                inv_gdx = 1.0 / gdx
-                # spacing <= one cell, so every cell under the tread is reached
-                nlat = int(math.ceil(width / gdx)) + 1
-                gnx, gny = grid.shape
-                for li in range(nlat):
-                    yo = -0.5 * width + width * li / max(nlat - 1, 1)
-                    for s3 in range(-1, 2):
-                        xo = s3 * gdx
-                        px = cx + xo * hx + yo * qx
-                        py = cy + xo * hy + yo * qy
-                        gi = int(math.floor((px - tp[P_GX0]) * inv_gdx + 0.5))
-                        gj = int(math.floor((py - tp[P_GY0]) * inv_gdx + 0.5))
-                        if 0 <= gi < gnx and 0 <= gj < gny:
-                            zz = z - xo * xo / (2.0 * R)
-                            if zz > grid[gi, gj]:
-                                grid[gi, gj] = zz
+                write_rut(grid, tp, cx, cy, hx, hy, qx, qy, width, R, z)
         if Fz < 0.0:
             Fz = 0.0
         R_e = R - max(defl, 0.0) / 3.0
