@@ -110,8 +110,13 @@ def multipass_study(params: TractorParams | None = None, *, soil="clayey_loam",
         rows["rrc_rear"].append(float(np.sum(acc[1]["res"]) / np.sum(acc[1]["Fz"])))
         if sim.warnings():
             raise RuntimeError(f"MuJoCo warnings in the multipass run: {sim.warnings()}")
+    # for comparison: the reference study's single-pass RRC of the front tire (Table 6-17,
+    # clayey loam, FE/SPH simulation) at the front static load and the set pressure
+    Ff = sim.axle_loads_static[0]
+    rrc_ref = sim.tire_sets[0].at(Ff / 2).in_plane.rrc
     result = {**rows, "memory": bool(memory), "soil": terrain.soil.name,
-              "speed_m_per_s": speed_m_per_s, "pressure_Pa": params.pressure_Pa}
+              "speed_m_per_s": speed_m_per_s, "pressure_Pa": params.pressure_Pa,
+              "reference_rrc_single_pass_front": rrc_ref}
     if out_dir is not None:
         out = Path(out_dir)
         write_csv(out / "multipass.csv", rows)
