@@ -34,22 +34,30 @@ def measure(mesh: str, steps: int, threads: int) -> dict:
     solver = _solver(tire, threads)
     solver.run(20 * solver.dt)  # compile / warm up
     t_end = solver.t + steps * solver.dt
+    cpu0 = time.process_time()
     res = solver.run(t_end, output_interval_s=steps * solver.dt / 4)
+    cpu = time.process_time() - cpu0
     # element kernels and gather only
     set_threads(threads)
     x = solver.x.copy()
     f = np.zeros_like(x)
     n = max(20, steps // 5)
     t0 = time.perf_counter()
+    c0 = time.process_time()
     for _ in range(n):
         tire.hexes.add_internal_forces(x, f)
         tire.membranes.add_internal_forces(x, f)
     kern = time.perf_counter() - t0
+    kern_cpu = time.process_time() - c0
     return {"n_elements": tire.n_elements, "n_hexahedra": tire.hexes.n_elements,
             "n_membranes": tire.membranes.n_elements, "n_nodes": tire.mesh.n_nodes,
             "dt_s": solver.dt, "steps": res.steps, "wall_s": res.wall_s,
             "element_updates_per_s": res.element_updates_per_s,
-            "kernel_only_element_updates_per_s": n * tire.n_elements / kern}
+            "cpu_s": cpu,
+            # per CPU-second of all threads: independent of how busy the machine is
+            "element_updates_per_cpu_s": res.element_updates / cpu,
+            "kernel_only_element_updates_per_s": n * tire.n_elements / kern,
+            "kernel_only_element_updates_per_cpu_s": n * tire.n_elements / kern_cpu}
 
 
 def main() -> None:
