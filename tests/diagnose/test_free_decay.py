@@ -21,7 +21,7 @@ import pytest
 from identify.diagnose.free_decay import DEFAULT_THRESHOLDS, diagnose_free_decay
 from rigidring.cli import main
 
-from truth import FREE_DECAY_EFFECTS, free_decay_case
+from .truth import FREE_DECAY_EFFECTS, free_decay_case
 
 KEYS = {"effect", "baseline", "extended", "gain", "noise_rms", "evidence_strength", "evidence"}
 

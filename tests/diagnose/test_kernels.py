@@ -14,7 +14,7 @@ from scipy.integrate import solve_ivp
 
 from identify.diagnose._kernels import simulate_coulomb, simulate_smooth
 
-from truth import _coulomb
+from .truth import _coulomb
 
 
 def test_smooth_kernel_matches_dop853():

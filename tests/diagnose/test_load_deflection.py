@@ -19,7 +19,7 @@ import pytest
 from identify.diagnose.load_deflection import diagnose_load_deflection
 from rigidring.cli import main
 
-from truth import LOAD_DEFLECTION_EFFECTS, load_deflection_case
+from .truth import LOAD_DEFLECTION_EFFECTS, load_deflection_case
 
 KEYS = {"effect", "baseline", "extended", "gain", "noise_rms", "evidence_strength", "evidence"}
 
