@@ -22,7 +22,7 @@ import numpy as np
 
 from rigidring._jit import njit_parallel, njit_serial, prange
 
-__all__ = ["cell_index", "sort_by_cell", "bin_particles", "build_neighbour_list",
+__all__ = ["cell_index", "sort_by_cell", "build_neighbour_list",
            "max_displacement_sq", "count_within"]
 
 
@@ -67,15 +67,6 @@ def sort_by_cell(cid, n_cells):
         order[fill[c]] = i
         fill[c] += 1
     return order, cell_start
-
-
-@njit_parallel
-def bin_particles(x, lo, cell, ncell):
-    """Cell index, order and cell starts of all particles of ``x`` (see :func:`sort_by_cell`)."""
-    cid = cell_index(x, lo, cell, ncell)
-    n_cells = ncell[0] * ncell[1] * ncell[2]
-    order, cell_start = sort_by_cell(cid, n_cells)
-    return cid, order, cell_start
 
 
 @njit_serial
@@ -147,7 +138,8 @@ def build_neighbour_list(x, n_dest, lo, cell, ncell, r_search):
     """Neighbours within ``r_search`` (m) of the first ``n_dest`` particles of ``x`` (n, 3),
     searched among all particles of ``x``. Returns ``start`` (n_dest + 1) and ``nbr``
     (int32 indices into ``x``), row ``i`` being ``nbr[start[i]:start[i+1]]``."""
-    cid, order, cell_start = bin_particles(x, lo, cell, ncell)
+    cid = cell_index(x, lo, cell, ncell)
+    order, cell_start = sort_by_cell(cid, ncell[0] * ncell[1] * ncell[2])
     r2 = r_search * r_search
     count = np.empty(n_dest, dtype=np.int64)
     for i in prange(n_dest):

@@ -109,15 +109,13 @@ class PressureSinkageRig:
         every = max(1, int(round(self.sample_interval / solver.dt)))
         t0 = solver.t
         ts, zs, ps = [], [], []
-        for k in range(n_steps):
-            solver.step()
-            if (k + 1) % every == 0:
-                force = 4.0 * plate.force
-                ts.append(solver.t - t0)
-                zs.append(surface - plate.z_bottom)
-                ps.append(force / area)
-                if ps[-1] >= self.max_pressure:
-                    break
+        for _ in range(int(math.ceil(n_steps / every))):
+            solver.run(every)
+            ts.append(solver.t - t0)
+            zs.append(surface - plate.z_bottom)
+            ps.append(4.0 * plate.force / area)
+            if ps[-1] >= self.max_pressure:
+                break
         p = np.array(ps)
         rig = {"plate_radius_m": self.plate_radius, "box_width_m": self.box_width,
                "box_depth_m": self.box_depth, "plate_speed_m_per_s": self.plate_speed,

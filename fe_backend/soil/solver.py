@@ -29,6 +29,7 @@ from dataclasses import dataclass, asdict
 
 import numpy as np
 
+from rigidring._jit import get_threads, set_threads
 from rigidring.params import ParameterError
 
 from fe_backend._kernels import sph_boundary as kb
@@ -62,6 +63,10 @@ class SPHSettings:
     damping : float (1/s), mass-proportional damping for settling, default 0
     plastic : bool, Drucker-Prager return mapping on (default) or a purely elastic soil
     dt : float (s) or None, a fixed time step instead of the CFL one
+    serial_below : int, beds with fewer particles run their kernels on one thread (the
+        ~10 parallel launches per step cost more than they save on small beds), default 20000;
+        0 always uses all threads. Results do not depend on it (every kernel is
+        thread-count independent).
     """
 
     spacing: float
@@ -76,6 +81,7 @@ class SPHSettings:
     damping: float = 0.0
     plastic: bool = True
     dt: float | None = None
+    serial_below: int = 20000
 
     def __post_init__(self):
         positive = {"spacing": "m", "h_ratio": "1", "cfl": "1"}
@@ -266,8 +272,18 @@ class SPHSolver:
         self.steps += 1
 
     def run(self, n_steps: int, damping: float | None = None) -> None:
-        for _ in range(int(n_steps)):
-            self.step(damping)
+        """Advance ``n_steps`` steps (on one thread if the bed is smaller than
+        ``settings.serial_below`` particles)."""
+        serial = self.n < self.settings.serial_below
+        threads = get_threads()
+        if serial:
+            set_threads(1)
+        try:
+            for _ in range(int(n_steps)):
+                self.step(damping)
+        finally:
+            if serial:
+                set_threads(threads)
 
     def settle(self, duration: float, damping: float | None = None) -> None:
         """Run ``duration`` (s) with mass-proportional damping (1/s; default: critical for the

@@ -30,7 +30,7 @@ def _run(seed, threads):
         parts = lattice_block((0, 0, 0), (0.08, 0.08, 0.16), dp, card.density, jitter=0.05,
                               seed=seed)
         s = SPHSolver(card, parts, Box((0, 0, 0), (0.3, 0.08, 0.3), open_faces=("x+", "z+")),
-                      SPHSettings(spacing=dp))
+                      SPHSettings(spacing=dp, serial_below=0))
         s.run(300)
         order = np.argsort(s.ids)
         return s.x[: s.n][order], s.sigma[: s.n][order], int(s.yielded.sum())
