@@ -33,7 +33,6 @@ import logging
 import math
 import os
 import shutil
-import sys
 import threading
 import time
 from dataclasses import dataclass, field
@@ -42,6 +41,7 @@ from typing import Sequence
 
 from ..store import Store
 from .presets import Preset, load_preset
+from .progress import progress_bar
 from .tasks import TaskError, compute, make_task, resolve, write_files
 
 __all__ = ["Campaign", "CampaignError", "RunSummary", "run_campaign", "campaign_status",
@@ -238,16 +238,6 @@ def _execute_dask(todo, scheduler, log):
             client.close()
 
 
-def _progress(total: int, quiet: bool):
-    if quiet or not sys.stderr.isatty():
-        return None
-    try:
-        from tqdm import tqdm
-    except ImportError:
-        return None
-    return tqdm(total=total, unit="test", desc="campaign", dynamic_ncols=True)
-
-
 def _logger(out: Path) -> tuple[logging.Logger, logging.Handler, Path]:
     stamp = time.strftime("%Y%m%dT%H%M%SZ", time.gmtime())
     path = out / "logs" / f"run-{stamp}-{os.getpid()}.log"
@@ -296,7 +286,8 @@ def run_campaign(campaign: Campaign, *, jobs: int | None = None, scheduler=None,
                  len(campaign.pressures_Pa), len(tasks), store.root)
         t_sim = time.perf_counter()
         pending = [t for t in tasks]
-        bar = _progress(len(tasks), quiet)
+        bar = progress_bar(len(tasks), desc=f"campaign {campaign.preset.name}", unit="test",
+                           quiet=quiet)
         jobs = max(1, int(jobs if jobs is not None else (os.cpu_count() or 1)))
         while pending:
             todo, waiting = [], []
@@ -304,8 +295,7 @@ def run_campaign(campaign: Campaign, *, jobs: int | None = None, scheduler=None,
                 ok, reason = store.verify(t.key)
                 if ok:
                     summary.cached += 1
-                    if bar:
-                        bar.update(1)
+                    bar.update(1)
                     continue
                 if reason != "missing":
                     log.warning("%s: stored entry %s is corrupt (%s): rerun", t.label, t.key,
@@ -336,8 +326,7 @@ def run_campaign(campaign: Campaign, *, jobs: int | None = None, scheduler=None,
                         log.info("%s done in %.2f s on %s:%s", t.label, res["seconds"],
                                  res["host"], res["pid"])
                     store.release(t.key)
-                    if bar:
-                        bar.update(1)
+                    bar.update(1)
             finally:
                 for t in todo:
                     store.release(t.key)
@@ -345,8 +334,7 @@ def run_campaign(campaign: Campaign, *, jobs: int | None = None, scheduler=None,
             if pending:
                 log.info("%d tasks claimed by another live process: waiting", len(pending))
                 time.sleep(wait_s)
-        if bar:
-            bar.close()
+        bar.close()
         summary.simulate_s = time.perf_counter() - t_sim
         log.info("tasks: %d ran, %d reused, %d failed", len(summary.ran), summary.cached,
                  len(summary.failed))
@@ -412,10 +400,11 @@ def _identify(campaign: Campaign, store: Store, t: TaskRef, spec, kw: dict, log)
 
     pkg = spec.identify.split(":")[0].split(".")[0]
     record_files = store.manifest(t.key)["files"]
+    code = campaign.code_version or os.environ.get("RIGIDRING_CODE_VERSION") or None
     inputs = {"format": IDENTIFY_FORMAT, "record": t.key,
               "record_sha256": {n: f["sha256"] for n, f in sorted(record_files.items())},
               "identify": spec.identify,
-              "kwargs": kw, "code": campaign.code_version if campaign.code_version is not None
+              "kwargs": kw, "code": code if code is not None
               else code_fingerprint(("rigidring", pkg))}
     key = input_hash(inputs)
     if store.get(key) is None:

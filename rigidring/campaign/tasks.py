@@ -74,9 +74,10 @@ def make_task(*, preset: str, tire: str, soil: str, kind: str, load_N: float,
               code_version: str | None = None) -> dict:
     """Task inputs of one test at one condition (see the module docstring).
 
-    ``code_version`` overrides the computed ``version + code fingerprint`` (for a user who
-    knows an edit does not change results); default: computed from the sources of
-    ``rigidring`` and of the simulator's top-level package.
+    ``code_version`` overrides the computed code fingerprint (for a user who knows an edit
+    does not change results); default: the environment variable ``RIGIDRING_CODE_VERSION``
+    if set, else computed from the sources of ``rigidring`` and of the simulator's top-level
+    package.
     """
     from .. import __version__
 
@@ -84,6 +85,8 @@ def make_task(*, preset: str, tire: str, soil: str, kind: str, load_N: float,
                 "condition": {"load_N": float(load_N), "pressure_Pa": float(pressure_Pa)},
                 "simulate": simulate, "rig": dict(rig)}
     pkg = simulate.split(":")[0].split(".")[0]
+    if code_version is None:
+        code_version = os.environ.get("RIGIDRING_CODE_VERSION") or None
     code = code_version if code_version is not None else code_fingerprint(("rigidring", pkg))
     return {"format": TASK_FORMAT, **physical, "seed": _seed(physical, preset_seed),
             "version": __version__, "code": code}

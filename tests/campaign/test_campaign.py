@@ -327,3 +327,45 @@ def test_pool_workers_exit_when_the_campaign_is_killed(tmp_path):
             os.killpg(proc.pid, signal.SIGKILL)
         except ProcessLookupError:
             pass
+
+
+def test_progress_bar_on_a_terminal_only(reference, tmp_path):
+    """On a terminal (a pseudo-terminal here) `rigidring campaign run` draws a tqdm bar with
+    count and ETA; with stderr a pipe it prints none."""
+    import pty
+
+    pytest.importorskip("tqdm", reason="the progress bar uses tqdm")
+    ref_out, _ = reference
+    out = tmp_path / "tty"
+    shutil.copytree(ref_out, out)
+    args = [sys.executable, "-c", "from rigidring.cli import main; raise SystemExit(main())",
+            "campaign", "run", "--loads", "3", "6", "--pressures", "103", "193", "--out",
+            str(out), "--jobs", "1", "--no-report"]
+    # the reused results keep their keys with the module's code version
+    env = {**os.environ, "RIGIDRING_CODE_VERSION": CODE}
+    import fcntl
+    import struct
+    import termios
+
+    master, slave = pty.openpty()
+    fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 100, 0, 0))
+    try:
+        res = subprocess.run(args, stderr=slave, stdout=subprocess.PIPE, timeout=300, env=env)
+        os.close(slave)
+        chunks = []
+        while True:
+            try:
+                data = os.read(master, 65536)
+            except OSError:
+                break
+            if not data:
+                break
+            chunks.append(data)
+    finally:
+        os.close(master)
+    err = b"".join(chunks).decode(errors="replace")
+    assert res.returncode == 0, err
+    assert "campaign rigid-ring-smoke" in err and "16/16" in err
+    assert b"16 tests: 0 ran, 16 reused" in res.stdout
+    piped = subprocess.run(args, capture_output=True, timeout=300, env=env)
+    assert piped.returncode == 0 and b"16/16" not in piped.stderr
