@@ -13,7 +13,8 @@ from vehicle.sim import TractorSim
 @pytest.fixture(scope="module", params=[193e3, 103e3, 275e3], ids=["193kPa", "103kPa", "275kPa"])
 def parked(request):
     sim = TractorSim(TractorParams(pressure_Pa=request.param))
-    sim.step(3000)
+    # 6 s: the slow surge-pitch motion of the free-rolling tractor has died out
+    sim.step(6000)
     return sim
 
 
