@@ -410,6 +410,9 @@ class Extrema:
 
     ``t`` (s), ``y`` (unit of the signal), ``sign`` (+1 peak, -1 trough), ``index`` (nearest
     sample), ``ok`` (a parabola with the right curvature was fitted inside its window).
+    ``y_gain`` (1) and ``t_gain`` (s^2 per unit of y^2) are the variances of the fitted vertex
+    value and time per unit variance of white sample noise: for noise std ``s`` the vertex has
+    ``var y* = s^2 y_gain`` and ``var t* = s^2 t_gain`` (first order, least-squares parabola).
     """
 
     t: np.ndarray
@@ -417,22 +420,35 @@ class Extrema:
     sign: np.ndarray
     index: np.ndarray
     ok: np.ndarray
+    y_gain: np.ndarray | None = None
+    t_gain: np.ndarray | None = None
 
 
 def _parabola_vertex(t, y, i, m):
-    """Least-squares parabola through samples ``i-m .. i+m``; returns (t*, y*, curvature ok)."""
+    """Least-squares parabola through samples ``i-m .. i+m``.
+
+    Returns ``(t*, y*, ok, gy, gt)``: the vertex, whether the curvature is usable and the
+    vertex lies inside the window, and the variances of ``y*`` and ``t*`` per unit variance of
+    white sample noise. With ``y = a u^2 + b u + c`` (``u = t - t_i``), ``Cov(a, b, c) =
+    s^2 (X^T X)^-1``, ``y* = c - b^2 / 4a`` and ``t* = -b / 2a``; the gradients of the vertex
+    with respect to ``(a, b, c)`` carry that covariance to the vertex (delta method).
+    """
     lo, hi = i - m, i + m + 1
     if lo < 0 or hi > t.size:
-        return t[i], y[i], False
+        return t[i], y[i], False, math.inf, math.inf
     tt = t[lo:hi] - t[i]
-    a, b, c = np.polyfit(tt, y[lo:hi], 2)
+    X = np.column_stack([tt * tt, tt, np.ones_like(tt)])
+    (a, b, c), *_ = np.linalg.lstsq(X, y[lo:hi], rcond=None)
     if a == 0:
-        return t[i], y[i], False
+        return t[i], y[i], False, math.inf, math.inf
     tv = -b / (2 * a)
     half = max(abs(tt[0]), abs(tt[-1]))
     if abs(tv) > half:
-        return t[i], y[i], False
-    return t[i] + tv, c - b * b / (4 * a), True
+        return t[i], y[i], False, math.inf, math.inf
+    C = np.linalg.inv(X.T @ X)
+    g_y = np.array([b * b / (4 * a * a), -b / (2 * a), 1.0])
+    g_t = np.array([b / (2 * a * a), -1.0 / (2 * a), 0.0])
+    return t[i] + tv, c - b * b / (4 * a), True, float(g_y @ C @ g_y), float(g_t @ C @ g_t)
 
 
 def find_extrema(t, y, f_hz: float | None = None) -> Extrema:
@@ -478,11 +494,13 @@ def find_extrema(t, y, f_hz: float | None = None) -> Extrema:
             m = max(1, int(round(half / 4)))
     tv = np.empty(len(idx))
     yv = np.empty(len(idx))
+    gy = np.empty(len(idx))
+    gt = np.empty(len(idx))
     ok = np.empty(len(idx), dtype=bool)
     for k, i in enumerate(idx):
-        tv[k], yv[k], good = _parabola_vertex(t, y, i, m)
+        tv[k], yv[k], good, gy[k], gt[k] = _parabola_vertex(t, y, i, m)
         ok[k] = good and (sgn[k] * (yv[k] - np.median(y)) > 0)
-    return Extrema(tv, yv, np.asarray(sgn), np.asarray(idx), ok)
+    return Extrema(tv, yv, np.asarray(sgn), np.asarray(idx), ok, gy, gt)
 
 
 # --------------------------------------------------------------------------- weighted line
@@ -517,24 +535,29 @@ def _check_oscillation(t, y, f_hz: float):
     return spp
 
 
-def _envelope_fit(tt, e, sgn, o0, d0, a0, s0, fit_drift):
-    """Least squares of extrema values on ``o + d t + sgn A exp(-sigma t)``.
+def _envelope_fit(tt, e, sgn, var, o0, d0, a0, s0, fit_drift):
+    """Weighted least squares of extrema values on ``o + d t + sgn A exp(-sigma t)``.
 
-    Returns (o, d, ln A, sigma, var sigma)."""
+    ``var`` are the variances of the extrema values (unit of e squared). The covariance is
+    ``(J^T W J)^-1`` (``W = 1/var``), scaled by the reduced chi-square when that exceeds 1
+    (model error or noise underestimated). Returns (o, d, A, sigma, cov 2x2 of (ln A, sigma),
+    reduced chi-square)."""
     from scipy.optimize import least_squares
+
+    w = 1.0 / np.sqrt(var)
 
     def unpack(p):
         return (p[0], p[1], p[2], p[3]) if fit_drift else (p[0], 0.0, p[1], p[2])
 
     def fun(p):
         o, d, a, s = unpack(p)
-        return o + d * tt + sgn * a * np.exp(-s * tt) - e
+        return (o + d * tt + sgn * a * np.exp(-s * tt) - e) * w
 
     def jac(p):
         o, d, a, s = unpack(p)
         ex = np.exp(-s * tt)
         cols = [np.ones_like(tt)] + ([tt] if fit_drift else []) + [sgn * ex, -tt * sgn * a * ex]
-        return np.column_stack(cols)
+        return np.column_stack(cols) * w[:, None]
 
     p0 = np.array([o0, d0, a0, s0] if fit_drift else [o0, a0, s0])
     sol = least_squares(fun, p0, jac=jac, method="lm", x_scale="jac")
@@ -542,13 +565,93 @@ def _envelope_fit(tt, e, sgn, o0, d0, a0, s0, fit_drift):
     r = fun(sol.x)
     J = jac(sol.x)
     dof = max(tt.size - sol.x.size, 1)
+    chi2 = float(r @ r) / dof
     try:
-        cov = np.linalg.inv(J.T @ J) * float(r @ r) / dof
+        cov = np.linalg.inv(J.T @ J) * max(1.0, chi2)
     except np.linalg.LinAlgError:
         raise IdentificationError("envelope fit is singular: too few extrema") from None
     if not (a > 0 and np.isfinite(cov[-1, -1])):
         raise IdentificationError("envelope fit failed: no decaying oscillation")
-    return float(o), float(d), math.log(a), float(s), float(cov[-1, -1])
+    # (A, sigma) -> (ln A, sigma)
+    G = np.diag([1.0 / a, 1.0])
+    return float(o), float(d), float(a), float(s), G @ cov[-2:, -2:] @ G, chi2
+
+
+def _wls_line_known(x, y, var):
+    """Line ``y = b0 + b1 x`` by least squares with known variances ``var`` of ``y``.
+
+    Returns (b0, b1, cov 2x2, reduced chi-square); the covariance ``(X^T W X)^-1`` is scaled
+    by the reduced chi-square when that exceeds 1."""
+    X = np.column_stack([np.ones_like(x), x])
+    w = 1.0 / var
+    A = (X.T * w) @ X
+    beta = np.linalg.solve(A, (X.T * w) @ y)
+    r = y - X @ beta
+    dof = max(x.size - 2, 1)
+    chi2 = float((w * r * r).sum()) / dof
+    return float(beta[0]), float(beta[1]), np.linalg.inv(A) * max(1.0, chi2), chi2
+
+
+def _student_factor(dof: int) -> float:
+    """``t_{0.975}(dof) / z_{0.975}``: the widening of a 95 % band with an estimated scale."""
+    from scipy.stats import norm, t as student
+
+    return float(student.ppf(0.975, max(int(dof), 1)) / norm.ppf(0.975))
+
+
+def _contiguous(usable, good):
+    """Keep the first run of usable extrema (bad-curvature ones inside it are skipped)."""
+    usable = usable.copy()
+    if usable.any():
+        stop = int(np.argmax(usable))
+        while stop < usable.size and (usable[stop] or not good[stop]):
+            stop += 1
+        usable[stop:] = False
+    return usable
+
+
+def _regrid_extrema(t, y, ext: Extrema) -> Extrema:
+    """Refit every extremum in a window centred on its *predicted* time.
+
+    A window centred on the noisy arg-max contains the noise spike that made it the arg-max,
+    which pulls the vertex towards it (in seeded trials the timing scatter was 1.6-1.8 times
+    the parabola's own). Here window ``k`` sits at the sample nearest ``t_0 + k tau_d / 2``
+    from a line through the *other* tracked extrema (leave-one-out, weighted by amplitude), so
+    its position does not depend on the noise inside it and the vertex variances of
+    :func:`_parabola_vertex` hold.
+    """
+    good = ext.ok
+    k = np.arange(ext.t.size, dtype=float)
+    if good.sum() < 3:
+        return ext
+    med = np.median(y)
+    # timing error scales as 1 / amplitude: weight the residuals by the amplitude, so the
+    # noise-level tail of the tracked extrema does not set the grid
+    wgt = np.where(good, np.abs(ext.y - med), 0.0)
+    slope, icpt = np.polyfit(k, ext.t, 1, w=wgt)
+    dt = (t[-1] - t[0]) / (t.size - 1)
+    half = slope / dt
+    m = max(1, int(round(half / 4)))
+    n = ext.t.size
+    tv, yv, gy, gt = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    ok = np.empty(n, dtype=bool)
+    idx = np.empty(n, dtype=int)
+    for j in range(n):
+        # leave-one-out: the line through the *other* extrema places window j, so that its
+        # position does not depend on the noise inside it
+        wj = wgt.copy()
+        wj[j] = 0.0
+        sl, ic = np.polyfit(k, ext.t, 1, w=wj) if (wj > 0).sum() >= 2 else (slope, icpt)
+        i = int(round((ic + sl * j - t[0]) / dt))
+        idx[j] = i
+        if i - m < 0 or i + m + 1 > t.size:
+            tv[j], yv[j], ok[j], gy[j], gt[j] = ext.t[j], ext.y[j], False, math.inf, math.inf
+            continue
+        tv[j], yv[j], g, gy[j], gt[j] = _parabola_vertex(t, y, i, m)
+        ok[j] = g and bool(ext.sign[j] * (yv[j] - med) > 0)
+    if ok.sum() < good.sum() - 2:
+        return ext  # the grid does not fit the oscillation: keep the tracked extrema
+    return Extrema(tv, yv, ext.sign, idx, ok, gy, gt)
 
 
 def log_decrement(
@@ -597,9 +700,17 @@ def log_decrement(
 
     Notes
     -----
-    The standard errors of this method are somewhat optimistic: in seeded trials (1-5 % white
-    noise, 10-50 samples per period) its 2-sigma band covered the true damping ratio in 78-90 %
-    of the records, against 94-98 % for :func:`damped_sine_fit`; quote the fit's uncertainty.
+    Error model: white sample noise of std ``s`` (robust second-difference estimate, which errs
+    high) carried through each extremum's parabola to its value and time
+    (:func:`_parabola_vertex`); windows placed on a leave-one-out grid
+    (:func:`_regrid_extrema`); extrema selected on the fitted envelope rather than the noisy
+    amplitudes (which biased sigma low); weighted fits with those known variances, scaled by the
+    reduced chi-square when it exceeds 1, and widened by Student-t quantiles for few extrema.
+    Seeded trials (50 seeds, see ``tests/identify/test_signals.py``):
+    the 2-sigma band of ``zeta`` covered the truth in 0.96-1.00 of the records at 1 % and 5 %
+    noise, 1 kHz and 100 Hz; that of ``f_d`` in 0.94-1.00, except 0.86 at 1 kHz with 5 % noise
+    (the extremum timing scatters about 1.5 times the first-order prediction there: an open
+    issue). :func:`damped_sine_fit` remains the recommended estimate.
 
     Raises
     ------
@@ -618,6 +729,12 @@ def log_decrement(
     _check_oscillation(t, y, f0)
     ext = find_extrema(t, y, f0)
     k_all = np.arange(ext.t.size)
+    good = ext.ok.copy()
+    if good.sum() < min_extrema:
+        raise IdentificationError(
+            f"no usable oscillation: {int(good.sum())} extrema found, at least {min_extrema} needed"
+        )
+    ext = _regrid_extrema(t, y, ext)
     good = ext.ok.copy()
     if good.sum() < min_extrema:
         raise IdentificationError(
@@ -642,47 +759,61 @@ def log_decrement(
         o0, drift = float(np.median(y)), 0.0
     amp = np.abs(e - (o0 + drift * (te - t[0])))
     noise = estimate_noise_std(y)
-    # std of a parabola vertex fitted to 2m+1 noisy samples is about 1.5 s / sqrt(2m+1)
-    n_fit = 2 * max(1, int(round(0.5 / f0 / ((t[-1] - t[0]) / (t.size - 1)) / 4))) + 1
-    noise_vertex = 1.5 * noise / math.sqrt(n_fit)
-    usable = good & (amp > snr_floor * noise_vertex) & (amp > amplitude_floor * amp[good].max())
-    # stop at the first extremum that falls under the floor (later ones are noise)
-    if usable.any():
-        first = int(np.argmax(usable))
-        stop = first
-        while stop < usable.size and (usable[stop] or not good[stop]):
-            stop += 1
-        usable[stop:] = False
+    # known error model: white sample noise of std s_eff carried through each parabola
+    s_eff = max(noise, 1e-9 * float(amp[good].max()))
+    var_e = s_eff**2 * ext.y_gain
+    var_t = s_eff**2 * ext.t_gain
+    sd_e = np.sqrt(var_e)
+    usable = _contiguous(good & (amp > snr_floor * sd_e)
+                         & (amp > amplitude_floor * amp[good].max()), good)
     n = int(usable.sum())
     if n < min_extrema:
         raise IdentificationError(
             f"too few usable extrema above the noise: {n} (need {min_extrema}); the signal is "
             f"too short, too noisy, or does not oscillate"
         )
-    tk, ak, kk = te[usable], amp[usable], k_all[usable]
-    lnA, slope, cov_a, _ = _wls_line(tk - t[0], np.log(ak), ak**2)
+    # preliminary envelope: ln a_k on t_k, var ln a = var e / a^2
+    lnA, slope, cov_a, chi2_a = _wls_line_known(te[usable] - t[0], np.log(amp[usable]),
+                                                var_e[usable] / amp[usable] ** 2)
     sigma = -slope
+    if sigma > 0:
+        # select on the *fitted* envelope, not on the noisy amplitudes: keeping only the tail
+        # extrema that noise happened to raise above the floor biases sigma low
+        pred = np.exp(lnA - sigma * (te - t[0]))
+        usable2 = _contiguous(good & (pred > snr_floor * sd_e)
+                              & (pred > amplitude_floor * math.exp(lnA)), good)
+        if usable2.sum() >= min_extrema:
+            usable = usable2
+            lnA, slope, cov_a, chi2_a = _wls_line_known(
+                te[usable] - t[0], np.log(amp[usable]), var_e[usable] / amp[usable] ** 2)
+            sigma = -slope
+    n = int(usable.sum())
     sigma_var = cov_a[1, 1]
+    chi2 = chi2_a
     if n >= 6 and sigma > 0:
-        # envelope fit on the extrema themselves, e_k = o + d t_k + s_k A exp(-sigma t_k):
-        # the vertex noise is the same for every extremum, so this unweighted fit has the
-        # right error model, and the offset's uncertainty enters that of sigma
-        o0, drift, lnA, sigma, sigma_var = _envelope_fit(
-            tk - t[0], e[usable], ext.sign[usable], o0, drift, math.exp(lnA), sigma,
-            fit_drift=tr.sum() >= 4)
+        # envelope fit on the extrema themselves, e_k = o + d t_k + s_k A exp(-sigma t_k),
+        # weighted by the vertex variances; the offset's uncertainty enters that of sigma
+        o0, drift, a_fit, sigma, cov_env, chi2 = _envelope_fit(
+            te[usable] - t[0], e[usable], ext.sign[usable], var_e[usable], o0, drift,
+            math.exp(lnA), sigma, fit_drift=tr.sum() >= 4)
+        lnA = math.log(a_fit)
+        sigma_var = cov_env[1, 1]
         amp = np.abs(e - (o0 + drift * (te - t[0])))
-        ak = amp[usable]
+    tk, kk = te[usable], k_all[usable]
     if not (sigma > 2 * math.sqrt(sigma_var)) or sigma <= 0:
         raise IdentificationError(
             f"the signal does not decay: envelope decay rate {sigma:.4g} 1/s with standard "
             f"error {math.sqrt(sigma_var):.2g} 1/s; a free decay with positive damping is needed"
         )
-    # timing error of an extremum scales as noise / amplitude: same weights
-    _, half_period, cov_t, _ = _wls_line(kk.astype(float), tk, ak**2)
+    # extrema are exactly half a damped period apart: t_k = t_0 + k tau_d / 2, with the
+    # vertex timing variances as known weights
+    _, half_period, cov_t, chi2_t = _wls_line_known(kk.astype(float), tk, var_t[usable])
     tau = 2 * half_period
     tau_var = 4 * cov_t[1, 1]
-    if n == 2 or tau_var == 0:
-        tau_var = (0.1 * (t[1] - t[0])) ** 2
+    # few extrema: widen both variances by (t_{0.975, dof} / z_{0.975})^2, so that the
+    # 2-sigma band keeps its 95 % meaning when the residual scale enters
+    sigma_var *= _student_factor(n - (4 if n >= 6 else 2)) ** 2
+    tau_var *= _student_factor(n - 2) ** 2
     omega_d = 2 * math.pi / tau
     wd_var = (2 * math.pi / tau**2) ** 2 * tau_var
     spp = samples_per_period(t, omega_d / (2 * math.pi))
@@ -697,7 +828,8 @@ def log_decrement(
         n_used=n,
         t_range=(float(tk[0]), float(tk[-1])),
         samples_per_period=float(spp),
-        extra={"amplitude0": float(math.exp(lnA)), "noise_std": noise},
+        extra={"amplitude0": float(math.exp(lnA)), "noise_std": noise,
+               "chi2_envelope": float(chi2), "chi2_timing": float(chi2_t)},
     )
 
 

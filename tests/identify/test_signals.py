@@ -183,3 +183,79 @@ def test_fit_coverage_100hz_heavier_noise():
     assert np.mean([abs(r.zeta - zeta) < 2 * r.zeta_std for r in fit]) >= 0.9
     assert np.median([abs(r.f_d / f_d - 1) for r in fit]) < 0.005
     assert np.median([abs(r.zeta / zeta - 1) for r in fit]) < 0.05
+
+
+@pytest.mark.parametrize("fs, f_n, duration", [(1000, 10.0, 1.5), (100, 9.3, 2.0)])
+@pytest.mark.parametrize("noise", [0.01, 0.05])
+def test_log_decrement_uncertainty_covers(fs, f_n, duration, noise):
+    """Honest standard error of the all-extrema log decrement (zeta = 0.05, 50 seeds).
+
+    Each extremum's value variance is the white sample noise carried through its least-squares
+    parabola, var y* = s^2 g^T (X^T X)^-1 g with g = d y*/d(a, b, c); windows sit on a
+    leave-one-out grid t_0 + k tau_d / 2 (an arg-max-centred window contains its own noise
+    spike); the envelope fit is weighted with those variances (scaled by the reduced chi-square
+    if > 1, widened by Student-t quantiles). The 2-sigma band of zeta must cover the truth in
+    >= 90 % of seeds (it was 0.74-0.90 with residual-scale errors and amplitude-based selection).
+    For f_d the same holds except at 1 kHz with 5 % noise, where the extremum timing scatters
+    ~1.5 x its first-order prediction (measured 0.86): asserted only >= 0.8 there.
+    """
+    zeta = 0.05
+    f_d = f_n * math.sqrt(1 - zeta**2)
+    t = np.arange(0.0, duration, 1.0 / fs)
+    clean = damped_free_decay(t, f_n=f_n, zeta=zeta)
+    res = [log_decrement(t, clean + noise * np.random.default_rng(s).standard_normal(t.size))
+           for s in range(50)]
+    cov_z = np.mean([abs(r.zeta - zeta) < 2 * r.zeta_std for r in res])
+    cov_f = np.mean([abs(r.f_d - f_d) < 2 * r.f_d_std for r in res])
+    assert cov_z >= 0.9, cov_z
+    assert cov_f >= (0.8 if (fs, noise) == (1000, 0.05) else 0.9), cov_f
+
+
+def _crlb_zeta(t, f_n, zeta, noise):
+    """Cramer-Rao bound on the relative std of zeta for y = o + e^{-sigma t}(a cos + b sin)
+    with white noise of std ``noise``: Fisher information J^T J / noise^2 at the truth
+    (parameters o, a, b, sigma, omega_d), delta method to zeta = sigma / omega_n."""
+    wn = 2 * math.pi * f_n
+    s, wd = zeta * wn, wn * math.sqrt(1 - zeta**2)
+    a, b = 1.0, s / wd
+    env, c, sn = np.exp(-s * t), np.cos(wd * t), np.sin(wd * t)
+    J = np.column_stack([np.ones_like(t), env * c, env * sn, -t * env * (a * c + b * sn),
+                         t * env * (-a * sn + b * c)])
+    C = np.linalg.inv(J.T @ J) * noise**2
+    g = np.array([wd**2 / wn**3, -s * wd / wn**3])
+    return math.sqrt(g @ C[3:, 3:] @ g) / zeta
+
+
+def test_fit_is_efficient_at_100hz_5pct_noise():
+    """At a 100 Hz output rate and 5 % noise the damped-sine fit sits on the Cramer-Rao bound.
+
+    Record of the slow test: f_n = 9.3 Hz, zeta = 0.05, 2 s (18.6 cycles, but the amplitude
+    falls by e^-5.8 over it: the decay time 1/sigma = 0.34 s holds the information). The bound
+    on std(zeta)/zeta, from the Fisher information J^T J / s^2 of the five parameters
+    (o, a, b, sigma, omega_d), is 3.31 % (3.31 % also at 4 s: a longer record adds nothing),
+    so the 5 % tolerance is 1.5 bound-sigmas and single seeds *must* miss it (the first pass saw
+    9.1 %); no unbiased estimator can do better. Asserted: the rms error over 50 seeds is within
+    0.75-1.35 x the bound (efficient) and every seed within 4.5 x the bound.
+
+    A record on which the bound allows 5 % for every seed at this rate and noise: a lighter
+    mode, zeta = 0.005 over 10 s (93 cycles, decay time 3.4 s): bound 1.14 %, so 5 % is
+    4.4 bound-sigmas; every one of 50 seeds must be within 5 % in zeta and 0.5 % in f_d.
+    """
+    f_n = 9.3
+    for zeta, duration, every in ((0.05, 2.0, None), (0.005, 10.0, 0.05)):
+        t = np.arange(0.0, duration, 0.01)
+        bound = _crlb_zeta(t, f_n, zeta, 0.05)
+        clean = damped_free_decay(t, f_n=f_n, zeta=zeta)
+        f_d = f_n * math.sqrt(1 - zeta**2)
+        res = [damped_sine_fit(t, clean + 0.05 * np.random.default_rng(s).standard_normal(t.size))
+               for s in range(50)]
+        ez = np.array([r.zeta / zeta - 1 for r in res])
+        rms = math.sqrt(np.mean(ez**2))
+        if every is None:
+            assert bound == pytest.approx(0.0331, abs=0.0005)
+            assert 0.75 * bound < rms < 1.35 * bound, (rms, bound)
+            assert np.max(np.abs(ez)) < 4.5 * bound
+        else:
+            assert bound < 0.0125
+            assert np.max(np.abs(ez)) < every, np.max(np.abs(ez))
+            assert max(abs(r.f_d / f_d - 1) for r in res) < 0.005
