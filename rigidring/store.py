@@ -99,7 +99,9 @@ def code_fingerprint(packages: Iterable[str] = ("rigidring",)) -> str:
     Every ``*.py`` file under each package folder (found by import, ``__pycache__`` skipped)
     contributes its path relative to the package's parent and its bytes, in sorted order; so
     any edit of the code that could change a result changes the fingerprint (and with it every
-    key that includes it). Computed once per process and package set.
+    key that includes it). Command-line modules (``cli.py``, ``_cli*.py``: argument parsing
+    only) are left out, so that wiring a new subcommand does not invalidate stored results.
+    Computed once per process and package set.
     """
     import importlib.util
 
@@ -113,7 +115,8 @@ def code_fingerprint(packages: Iterable[str] = ("rigidring",)) -> str:
             raise StoreError(f"code_fingerprint: {name!r} is not an importable package")
         root = Path(list(spec.submodule_search_locations)[0])
         for path in sorted(root.rglob("*.py")):
-            if "__pycache__" in path.parts:
+            if "__pycache__" in path.parts or path.name == "cli.py" \
+                    or path.name.startswith("_cli"):
                 continue
             h.update(str(path.relative_to(root.parent)).encode())
             h.update(b"\0")

@@ -96,7 +96,7 @@ def _run(args: argparse.Namespace) -> int:
     else:
         print(f"{s.total} tests: {len(s.ran)} ran, {s.cached} reused, {len(s.failed)} failed; "
               f"wall {s.wall_s:.1f} s (tests {s.simulate_s:.1f} s, identification "
-              f"{s.identify_s:.1f} s)")
+              f"{s.identify_s:.1f} s, report {s.report_s:.1f} s)")
         for msg in s.failed.values():
             print(f"  failed: {msg}")
         for name, paths in s.outputs.get("tables", {}).items():
