@@ -20,7 +20,7 @@ The two loops are separate so that the stress is advanced with the velocity grad
 *new* velocity (symplectic Euler: v^{n+1} from sigma^n, then sigma^{n+1} from grad v^{n+1}); a
 single loop would be forward Euler for the (v, sigma) wave system, which is unconditionally
 unstable without heavy artificial viscosity. The force loop stores, for each destination,
-the sources inside the support and their kernel gradients (``pair_j``, ``pair_gw``, in the
+the sources inside the support and their kernel factors F(r) (``pair_j``, ``pair_f``, in the
 rows of the neighbour list, ``pair_n`` of them), so the second loop, at the same positions,
 visits only those pairs and evaluates no kernel.
 
@@ -57,7 +57,7 @@ def particle_factors(n, m, rho, inv_rho2, vol):
 @njit_serial
 def _force_row(i, n_real, x, v, m, rho, inv_rho2, sigma, rstress, has_r, start, nbr, h, c0,
                alpha, beta, n_exp, h2, support2, hinv, a_d, c_f, inv_wdp, dvdt, a_wall,
-               pair_j, pair_gw, pair_n):
+               pair_j, pair_f, pair_n):
     """One destination row of :func:`pair_forces` (a serial function: Numba optimises it
     better than the same code written inside the ``prange`` loop)."""
     xi0 = x[i, 0]
@@ -96,9 +96,7 @@ def _force_row(i, n_real, x, v, m, rho, inv_rho2, sigma, rstress, has_r, start, 
         gw1 = fr * dx1
         gw2 = fr * dx2
         pair_j[k] = j
-        pair_gw[k, 0] = gw0
-        pair_gw[k, 1] = gw1
-        pair_gw[k, 2] = gw2
+        pair_f[k] = fr
         k += 1
         rj2 = inv_rho2[j]
         t0 = si0 + sigma[j, 0] * rj2
@@ -146,10 +144,10 @@ def _force_row(i, n_real, x, v, m, rho, inv_rho2, sigma, rstress, has_r, start, 
 
 @njit_parallel
 def pair_forces(n_real, x, v, m, rho, inv_rho2, sigma, rstress, has_r, start, nbr, h, c0,
-                alpha, beta, w_dp, n_exp, dvdt, a_wall, pair_j, pair_gw, pair_n):
+                alpha, beta, w_dp, n_exp, dvdt, a_wall, pair_j, pair_f, pair_n):
     """Fill ``dvdt`` (m/s^2, without gravity) and ``a_wall`` (m/s^2 from wall ghosts) of the
-    first ``n_real`` particles, and the in-support pairs ``pair_j`` (int32), ``pair_gw``
-    (grad_i W_ij, 1/m^4, (len(nbr), 3)) and their number per particle ``pair_n``.
+    first ``n_real`` particles, and the in-support pairs ``pair_j`` (int32), ``pair_f``
+    (F(r_ij), 1/m^5, so grad_i W_ij = F x_ij) and their number per particle ``pair_n``.
 
     ``x``, ``v`` (n, 3) m and m/s; ``m`` (kg), ``rho`` (kg/m^3), ``inv_rho2`` (n,);
     ``sigma``, ``rstress`` (n, 6) Pa and Pa m^6/kg^2; ``has_r`` (n,) int8, 1 where rstress is
@@ -165,15 +163,18 @@ def pair_forces(n_real, x, v, m, rho, inv_rho2, sigma, rstress, has_r, start, nb
     for i in prange(n_real):
         _force_row(i, n_real, x, v, m, rho, inv_rho2, sigma, rstress, has_r, start, nbr, h,
                    c0, alpha, beta, n_exp, h2, support2, hinv, a_d, c_f, inv_wdp, dvdt,
-                   a_wall, pair_j, pair_gw, pair_n)
+                   a_wall, pair_j, pair_f, pair_n)
 
 
 @njit_parallel
-def pair_velocity_gradient(n_real, v, m, vol, start, pair_j, pair_gw, pair_n, drho, grad_v):
+def pair_velocity_gradient(n_real, x, v, m, vol, start, pair_j, pair_f, pair_n, drho, grad_v):
     """Fill ``drho`` (kg/m^3/s) and ``grad_v`` (1/s, 9 components row-major dv^a/dx^b) of
     the first ``n_real`` particles over the in-support pairs stored by :func:`pair_forces`
     (positions must not have moved since); ``vol`` = m / rho (m^3)."""
     for i in prange(n_real):
+        xi0 = x[i, 0]
+        xi1 = x[i, 1]
+        xi2 = x[i, 2]
         vi0 = v[i, 0]
         vi1 = v[i, 1]
         vi2 = v[i, 2]
@@ -189,9 +190,10 @@ def pair_velocity_gradient(n_real, v, m, vol, start, pair_j, pair_gw, pair_n, dr
         g22 = 0.0
         for p in range(start[i], start[i] + pair_n[i]):
             j = pair_j[p]
-            gw0 = pair_gw[p, 0]
-            gw1 = pair_gw[p, 1]
-            gw2 = pair_gw[p, 2]
+            fr = pair_f[p]
+            gw0 = fr * (xi0 - x[j, 0])
+            gw1 = fr * (xi1 - x[j, 1])
+            gw2 = fr * (xi2 - x[j, 2])
             dv0 = vi0 - v[j, 0]
             dv1 = vi1 - v[j, 1]
             dv2 = vi2 - v[j, 2]

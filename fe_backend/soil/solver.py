@@ -199,7 +199,7 @@ class SPHSolver:
         self.neighbours.build(self.x, n)
         n_cand = self.neighbours.nbr.shape[0]
         self._pair_j = np.zeros(n_cand, dtype=np.int32)
-        self._pair_gw = np.zeros((n_cand, 3))
+        self._pair_f = np.zeros(n_cand)
         self._pair_n = np.zeros(n, dtype=np.int64)
 
     def _update_ghosts(self):
@@ -235,15 +235,15 @@ class SPHSolver:
                        self.rstress, self._has_r, nl.start, nl.nbr, self.h, self.c0,
                        s.alpha_viscosity, s.beta_viscosity, self.w_dp,
                        s.artificial_stress_exponent, self.dvdt, self.a_wall, self._pair_j,
-                       self._pair_gw, self._pair_n)
+                       self._pair_f, self._pair_n)
 
     def compute_velocity_gradient(self) -> None:
         """Ghost velocities and ``drho``, ``grad_v`` over the pairs found by the last
         :meth:`compute_forces` (positions unchanged since)."""
         self._update_ghosts()
-        kr.pair_velocity_gradient(self.n, self.v, self.m, self._vol, self.neighbours.start,
-                                  self._pair_j, self._pair_gw, self._pair_n, self.drho,
-                                  self.grad_v)
+        kr.pair_velocity_gradient(self.n, self.x, self.v, self.m, self._vol,
+                                  self.neighbours.start, self._pair_j, self._pair_f,
+                                  self._pair_n, self.drho, self.grad_v)
 
     def step(self, damping: float | None = None) -> None:
         """Advance one time step ``dt`` (symplectic Euler, see
