@@ -21,10 +21,9 @@ import math
 
 import numpy as np
 
-from ._jit import njit_serial
+from ._jit import njit_inline, njit_serial
 from .contact import (aligning_moment, rolling_resistance_moment, saturated_tread_force,
-                      saturated_tread_rate, slip_ratio, tread_deflection_rate,
-                      vertical_contact_force)
+                      saturated_tread_rate, slip_ratio, vertical_contact_force)
 
 # ---- state layout (SI): positions, velocities, tread deflections
 X_A, Z_A, TH_A, Y_A, X_B, Z_B, TH_B, Y_B, GA_B = 0, 1, 2, 3, 4, 5, 6, 7, 8
@@ -41,6 +40,11 @@ N_INPUT = 13
 # optional slot after the inputs: tan(psi), precomputed by the integrator (constant inputs)
 IN_TANPSI = 13
 
+# optional slots after the state rates, filled by evaluate when dxdt is that long: normal force
+# and tread force limits (N), read by integrate_verlet's tread update
+D_FZ, D_FXLIM, D_FYLIM = 20, 21, 22
+N_DXDT_EXT = 23
+
 # ---- output layout
 (OUT_FX, OUT_FY, OUT_FZ, OUT_MZ, OUT_MRR, OUT_FAX, OUT_FAZ, OUT_FAY, OUT_TA, OUT_OMA, OUT_OMB,
  OUT_KAPPA, OUT_ALPHA, OUT_DEFL) = range(14)
@@ -52,8 +56,9 @@ N_OUTPUT = 14
  P_KM, P_MUY, P_G, P_VEPS, P_OMEPS, P_RLAT,
  P_INV_MA, P_INV_MB, P_INV_IAY, P_INV_IBY, P_INV_IBX,
  P_FREE_X, P_FREE_Z, P_FREE_TH, P_FREE_Y,
- P_ROAD_X0, P_ROAD_INV_DX) = range(43)
-N_PARAM = 43
+ P_ROAD_X0, P_ROAD_INV_DX,
+ P_INV_RE, P_INV_SIGX, P_INV_SIGY) = range(46)
+N_PARAM = 46
 
 # rim DOF order of the free/prescribed flags
 F_X, F_Z, F_TH, F_Y = 0, 1, 2, 3
@@ -87,7 +92,8 @@ def road_at(x_m, x0_m, inv_dx_per_m, row):
 def evaluate(x, u, p, road, dxdt, y):
     """Equations of motion and outputs of the rigid-ring tire at state ``x``, input ``u``.
 
-    Fills ``dxdt`` (N_STATE) and, when ``y.shape[0] > 0``, the outputs ``y`` (N_OUTPUT). One
+    Fills ``dxdt`` (N_STATE, plus ``F_z, F_x,lim, F_y,lim`` in the slots ``D_FZ, D_FXLIM,
+    D_FYLIM`` when it is longer) and, when ``y.shape[0] > 0``, the outputs ``y`` (N_OUTPUT). One
     function without array-argument calls, so that the integrator's hot loop stays free of
     reference-count traffic.
 
@@ -149,14 +155,15 @@ def evaluate(x, u, p, road, dxdt, y):
     fyt, _ = saturated_tread_force(x[U_Y], p[P_KCY], fy_lim)
     if fz > 0.0:
         v_sx = x[VX_B] - p[P_RE] * x[OM_B]
-        du_x = tread_deflection_rate(x[U_X], v_sx, v_roll, p[P_SIGX])
+        # tread_deflection_rate with the precomputed 1/sigma
+        du_x = -v_sx - v_roll * x[U_X] * p[P_INV_SIGX]
         du_x = saturated_tread_rate(x[U_X], du_x, p[P_KCX], fx_lim)
         v_sy = x[VY_B] + p[P_RLAT] * x[OMX_B]
         if u.shape[0] > N_INPUT:
             v_sy -= x[VX_A] * u[IN_TANPSI]
         elif u[IN_PSI] != 0.0:
             v_sy -= x[VX_A] * math.tan(u[IN_PSI])
-        du_y = tread_deflection_rate(x[U_Y], v_sy, v_roll, p[P_SIGY])
+        du_y = -v_sy - v_roll * x[U_Y] * p[P_INV_SIGY]
         du_y = saturated_tread_rate(x[U_Y], du_y, p[P_KCY], fy_lim)
     else:
         # lifted: tread deflection frozen until contact resumes
@@ -164,7 +171,7 @@ def evaluate(x, u, p, road, dxdt, y):
         du_y = 0.0
     # rolling resistance follows the rolling speed of the wheel (spindle speed / R_e), so that
     # belt spin oscillations at standstill are not damped by its regularisation
-    m_rr = rolling_resistance_moment(p[P_RRC], fz, p[P_RE], np.divide(x[VX_A], p[P_RE]),
+    m_rr = rolling_resistance_moment(p[P_RRC], fz, p[P_RE], x[VX_A] * p[P_INV_RE],
                                      p[P_OMEPS])
 
     if beta == 0.0:
@@ -201,11 +208,16 @@ def evaluate(x, u, p, road, dxdt, y):
         dxdt[VY_A] = u[IN_AYA]
     dxdt[U_X] = du_x
     dxdt[U_Y] = du_y
+    if dxdt.shape[0] > N_STATE:
+        # optional slots for integrate_verlet's tread update
+        dxdt[D_FZ] = fz
+        dxdt[D_FXLIM] = fx_lim
+        dxdt[D_FYLIM] = fy_lim
 
     if y.shape[0] > 0:
         # outputs; axle loads are the forces the tire exerts on the rim
         # transient slip angle: tan(alpha_t) = F_y,linear / k_f = u_y / sigma_c
-        alpha_t = math.atan(np.divide(x[U_Y], p[P_SIGY]))
+        alpha_t = math.atan(x[U_Y] * p[P_INV_SIGY])
         y[OUT_FX] = fxt
         y[OUT_FY] = fyt
         y[OUT_FZ] = fz
@@ -320,6 +332,143 @@ def integrate_rk4(x0, t0, dt, n_steps, stride, p, road, u_t0, u_dt, u_table, x_o
         if count == stride:
             count = 0
             evaluate(x, u, p, road, k1, y)
+            for i in range(n):
+                x_out[row, i] = x[i]
+            for i in range(N_OUTPUT):
+                y_out[row, i] = y[i]
+            row += 1
+    return row
+
+
+@njit_inline
+def tread_relaxation_step(u_m, v_slip_m_per_s, v_roll_abs_m_per_s, inv_sigma_per_m,
+                          k_tread_N_per_m, F_limit_N, h_s):
+    """One step of ``du/dt = -v_s - |V| u / sigma`` with ``v_s`` and ``|V|`` frozen, exact.
+
+    ``u(h) = u e^{-lambda h} - v_s (1 - e^{-lambda h}) / lambda`` with ``lambda = |V|/sigma``
+    (``u - v_s h`` at standstill), with ``(1 - e^{-z})/z`` from its series for small ``z``, so
+    the update is exact to ~1e-13 relative for any ``lambda h``.
+    Saturation as :func:`rigidring.contact.saturated_tread_rate`: a tread at or beyond
+    ``F_limit / k`` does not move further out, one that crosses the limit stops on it.
+
+    Parameters
+    ----------
+    u_m : float (m)
+    v_slip_m_per_s, v_roll_abs_m_per_s : float (m/s)
+        Slip velocity and rolling speed over the step.
+    inv_sigma_per_m : float (1/m)
+        ``1 / sigma``.
+    k_tread_N_per_m, F_limit_N : float (N/m, N)
+    h_s : float (s)
+    """
+    lam = abs(v_roll_abs_m_per_s) * inv_sigma_per_m
+    z = lam * h_s
+    if z < 0.1:
+        # phi / h = (1 - e^{-z}) / z = sum_k (-z)^k / (k+1)!, truncated after k = 7: relative
+        # error < z^8 / 9! < 3e-14 (math.expm1 costs ~50 ns in compiled code, this ~2 ns)
+        phi = h_s * (1.0 - z * (1.0 / 2.0 - z * (1.0 / 6.0 - z * (1.0 / 24.0 - z * (
+            1.0 / 120.0 - z * (1.0 / 720.0 - z * (1.0 / 5040.0 - z * (1.0 / 40320.0))))))))
+    else:
+        phi = np.divide(1.0 - math.exp(-z), lam)  # (1 - e^{-z}) / lambda, cancellation-free
+    u_new = u_m - (lam * u_m + v_slip_m_per_s) * phi  # e^{-z} = 1 - lambda phi
+    lim = F_limit_N if F_limit_N > 0.0 else 0.0
+    if abs(k_tread_N_per_m * u_new) > lim and abs(u_new) > abs(u_m):
+        if abs(k_tread_N_per_m * u_m) >= lim:
+            u_new = u_m
+        else:
+            u_new = math.copysign(np.divide(lim, k_tread_N_per_m), u_new)
+    return u_new
+
+
+@njit_serial
+def integrate_verlet(x0, t0, dt, n_steps, stride, p, road, u_t0, u_dt, u_table, x_out, y_out):
+    """Real-time fixed-step scheme, one rhs evaluation per step; same arguments as
+    :func:`integrate_rk4`.
+
+    Velocity Verlet (kick-drift-kick) for the 9 mechanical DOFs ``q`` with velocities ``v``,
+    the damper forces evaluated at the predicted end-of-step velocity, and the exact
+    exponential update of the tread relaxation (:func:`tread_relaxation_step`) driven by the
+    mid-step slip velocities::
+
+        v+ = v_n + h/2 a_n                          (half kick)
+        q_{n+1} = q_n + h v+                        (drift)
+        u_{n+1} = relax(u_n; v_s(v+), |v_xa+|, F_lim,n)
+        a_{n+1} = a(q_{n+1}, u_{n+1}, v+ + h/2 a_n, t_{n+1})   (the one evaluation)
+        v_{n+1} = v+ + h/2 a_{n+1}                  (half kick)
+
+    The predictor ``v+ + h/2 a_n = v_n + h a_n`` is O(h^2) from ``v_{n+1}``, so the damper
+    forces carry an O(h^2) error and the scheme is second order (global error O(h^2)); without
+    dampers it is exactly velocity Verlet (symplectic: bounded energy error O((omega h)^2),
+    no secular drift). ``u`` moves like a position: on a tread that is a pure spring
+    (``|V| = 0``) ``u_{n+1} - u_n = -h v_s(v+)`` is the Verlet drift of the contact point.
+
+    Stability: an undamped mode needs ``omega h < 2``; the velocity predictor lowers the limit
+    with the damping ratio ``zeta`` of the mode. Spectral radius of the one-step map of
+    ``a = -omega^2 q - 2 zeta omega v`` (state ``q, v, a``) <= 1 up to ``omega h`` =
+    2.00, 1.96, 1.92, 1.81, 1.64, 1.35, 1.13, 0.83, 0.47 at ``zeta`` =
+    0, 0.01, 0.02, 0.05, 0.1, 0.2, 0.3, 0.5, 1 (about ``2 / (1 + 2 zeta)`` for small zeta).
+    The stiffest HLFS modes (~870 rad/s, rim-belt relative wind-up and vertical, zeta < 0.06)
+    give ``omega h = 0.09`` at ``h = 0.1 ms``, 20x inside; the tread relaxation is exact for
+    any step. Numerical
+    frequency error ``(omega h)^2 / 24``, damping-ratio error ``O((omega h)^2)``.
+
+    Outputs are evaluated at the stored (synchronous) states, one extra evaluation every
+    ``stride`` steps. Inputs are sampled at the step times.
+
+    References
+    ----------
+    Hairer, E., Lubich, C., Wanner, G. (2006). Geometric Numerical Integration, 2nd ed.,
+    Springer, sec. I.1.4 (Stoermer-Verlet) and IX.3 (modified energy).
+    Hochbruck, M., Ostermann, A. (2010). Exponential integrators. Acta Numerica 19, 209-286.
+    """
+    n = x0.shape[0]
+    x = x0.copy()
+    a = np.empty(N_DXDT_EXT)
+    a_old = np.empty(9)
+    scratch = np.empty(N_STATE)
+    u = np.empty(N_INPUT + 1)
+    y = np.empty(N_OUTPUT)
+    no_y = np.empty(0)
+    varying = u_table.shape[0] > 1
+    input_at(t0, u_t0, u_dt, u_table, u)
+    u[IN_TANPSI] = math.tan(u[IN_PSI])
+    evaluate(x, u, p, road, a, y)
+    for i in range(n):
+        x_out[0, i] = x[i]
+    for i in range(N_OUTPUT):
+        y_out[0, i] = y[i]
+    row = 1
+    h2 = 0.5 * dt
+    count = 0
+    for step in range(n_steps):
+        # half kick and drift
+        for i in range(9):
+            a_old[i] = a[9 + i]
+            x[9 + i] += h2 * a_old[i]
+            x[i] += dt * x[9 + i]
+        # tread relaxation over the step, mid-step slip velocities (as in evaluate)
+        if a[D_FZ] > 0.0:
+            v_roll = abs(x[VX_A])
+            v_sx = x[VX_B] - p[P_RE] * x[OM_B]
+            v_sy = x[VY_B] + p[P_RLAT] * x[OMX_B] - x[VX_A] * u[IN_TANPSI]
+            x[U_X] = tread_relaxation_step(x[U_X], v_sx, v_roll, p[P_INV_SIGX], p[P_KCX],
+                                           a[D_FXLIM], dt)
+            x[U_Y] = tread_relaxation_step(x[U_Y], v_sy, v_roll, p[P_INV_SIGY], p[P_KCY],
+                                           a[D_FYLIM], dt)
+        # predicted end-of-step velocities for the dampers; the one evaluation
+        for i in range(9):
+            x[9 + i] += h2 * a_old[i]
+        if varying:
+            input_at(t0 + (step + 1) * dt, u_t0, u_dt, u_table, u)
+            u[IN_TANPSI] = math.tan(u[IN_PSI])
+        evaluate(x, u, p, road, a, no_y)
+        # second half kick: v_{n+1} = v+ + h/2 a_{n+1}
+        for i in range(9):
+            x[9 + i] += h2 * (a[9 + i] - a_old[i])
+        count += 1
+        if count == stride:
+            count = 0
+            evaluate(x, u, p, road, scratch, y)
             for i in range(n):
                 x_out[row, i] = x[i]
             for i in range(N_OUTPUT):

@@ -175,6 +175,9 @@ def pack(params: TireParams, *, gravity_m_per_s2: float = 9.81, v_eps_m_per_s: f
     p[K.P_INV_IBY] = 1.0 / ip.I_by
     p[K.P_INV_IBX] = 1.0 / op.I_bx
     p[K.P_ROAD_INV_DX] = 1.0
+    p[K.P_INV_RE] = 1.0 / ip.R_e
+    p[K.P_INV_SIGX] = 1.0 / p[K.P_SIGX]
+    p[K.P_INV_SIGY] = 1.0 / p[K.P_SIGY]
     return p
 
 
@@ -424,12 +427,17 @@ class RigidRingModel:
             Constant input vector / name mapping, or ``u(t) -> array`` sampled every ``dt_s``
             and interpolated linearly (for both methods, so they see the same input).
         dt_s : float (s)
-            Fixed step of the compiled RK4 (default 1e-4 s), and output interval.
+            Fixed step of the compiled integrators (default 1e-4 s), and output interval.
         stride : int
             Keep every ``stride``-th step (default 1).
-        method : {"rk4", "solve_ivp"}
-            Compiled fixed-step RK4, or the reference path ``scipy.integrate.solve_ivp``
-            (DOP853 with ``rtol``, ``atol``) on the same ``rhs``, evaluated at the same times.
+        method : {"rk4", "verlet", "solve_ivp"}
+            ``"rk4"`` (default): compiled classical RK4, 4 rhs evaluations per step, global
+            error O(dt^4), the accurate path. ``"verlet"``: compiled real-time scheme, one rhs
+            evaluation per step, second order, symplectic without damping, exact tread
+            relaxation (:func:`rigidring._integrate.integrate_verlet`; stable for
+            ``omega dt < 2``). ``"solve_ivp"``: the reference path
+            ``scipy.integrate.solve_ivp`` (DOP853 with ``rtol``, ``atol``) on the same
+            ``rhs``, evaluated at the same times.
         """
         if not (t_end_s > 0 and dt_s > 0):
             raise ModelError("t_end_s and dt_s must be > 0 (s)")
@@ -437,14 +445,14 @@ class RigidRingModel:
         stride = max(1, int(stride))
         u_t0, u_dt, u_table = self._input_table(u, n_steps, dt_s)
         x0 = _as_state(x0).copy()
-        if method == "rk4":
+        if method in _FIXED_STEP:
             n_out = n_steps // stride + 1
             xs = np.empty((n_out, K.N_STATE))
             ys = np.empty((n_out, K.N_OUTPUT))
-            K.integrate_rk4(x0, 0.0, dt_s, n_steps, stride, self.p, self.road_table,
-                            u_t0, u_dt, u_table, xs, ys)
+            _FIXED_STEP[method](x0, 0.0, dt_s, n_steps, stride, self.p, self.road_table,
+                                u_t0, u_dt, u_table, xs, ys)
             t = dt_s * stride * np.arange(n_out)
-            return Simulation(t, xs, ys, "rk4", dt_s)
+            return Simulation(t, xs, ys, method, dt_s)
         if method == "solve_ivp":
             from scipy.integrate import solve_ivp
 
@@ -469,7 +477,8 @@ class RigidRingModel:
                 K.input_at(t, u_t0, u_dt, u_table, u_buf)
                 K.outputs_kernel(xs[i], u_buf, p, road, ys[i])
             return Simulation(sol.t, xs, ys, "solve_ivp", None, {"nfev": int(sol.nfev)})
-        raise ModelError(f"method: expected 'rk4' or 'solve_ivp', got {method!r}")
+        raise ModelError(f"method: expected one of {tuple(_FIXED_STEP) + ('solve_ivp',)}, "
+                         f"got {method!r}")
 
     def _input_table(self, u, n_steps: int, dt_s: float):
         if u is None:
@@ -481,6 +490,10 @@ class RigidRingModel:
         if isinstance(u, Mapping):
             u = self.input_vector(u)
         return 0.0, 1.0, _as_input(u).reshape(1, -1).copy()
+
+
+#: Compiled fixed-step integrators by ``method`` name (same signature).
+_FIXED_STEP = {"rk4": K.integrate_rk4, "verlet": K.integrate_verlet}
 
 
 def rhs(t: float, x: np.ndarray, u: np.ndarray, params: RigidRingModel | TireParams
