@@ -1,39 +1,41 @@
 """rigidring: the rigid-ring tire model, its parameter tables, units and file formats.
 
 The base package of the project: ``fe_backend``, ``identify`` and ``vehicle`` build on it.
+
+Public names are re-exported lazily (on first attribute access), so that importing the package,
+as the ``rigidring`` command line does for ``--help``, loads neither NumPy nor Numba.
 """
 
-from .errors import DataFileError
-from .params import (InPlaneParams, OperatingCondition, OutOfPlaneParams, ParameterError,
-                     SYMBOLS, TireParams)
-from .records import Record, read_record, write_record
-from .reference import hlfs
-from .tables import OutOfGridError, ParameterTable
-from .tir import read_tir, write_tir
-from .units import UnitError
+from __future__ import annotations
+
+import importlib
 
 __version__ = "0.1.0"
 
-# The model pulls in Numba: import it on first use, so that ``rigidring --help`` stays instant.
-_LAZY = {
-    "RigidRingModel": "rigidring.model", "rhs": "rigidring.model", "STATES": "rigidring.model",
-    "INPUTS": "rigidring.model", "OUTPUTS": "rigidring.model",
-    "linearize": "rigidring.linear", "modes": "rigidring.linear",
+_EXPORTS = {
+    "rigidring.errors": ("DataFileError",),
+    "rigidring.units": ("UnitError",),
+    "rigidring.params": ("InPlaneParams", "OutOfPlaneParams", "TireParams",
+                         "OperatingCondition", "SYMBOLS", "ParameterError"),
+    "rigidring.tables": ("ParameterTable", "OutOfGridError"),
+    "rigidring.reference": ("hlfs",),
+    "rigidring.records": ("Record", "read_record", "write_record"),
+    "rigidring.tir": ("read_tir", "write_tir"),
+    "rigidring.model": ("RigidRingModel", "rhs", "STATES", "INPUTS", "OUTPUTS"),
+    "rigidring.linear": ("linearize", "modes"),
 }
+_WHERE = {name: mod for mod, names in _EXPORTS.items() for name in names}
+__all__ = sorted(_WHERE) + ["__version__"]
 
 
 def __getattr__(name: str):
-    if name in _LAZY:
-        import importlib
+    mod = _WHERE.get(name)
+    if mod is None:
+        raise AttributeError(f"module 'rigidring' has no attribute {name!r}")
+    value = getattr(importlib.import_module(mod), name)
+    globals()[name] = value
+    return value
 
-        value = getattr(importlib.import_module(_LAZY[name]), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module 'rigidring' has no attribute {name!r}")
 
-__all__ = [
-    "InPlaneParams", "OutOfPlaneParams", "TireParams", "OperatingCondition", "SYMBOLS",
-    "ParameterError", "UnitError", "DataFileError", "ParameterTable", "OutOfGridError", "hlfs",
-    "Record", "read_record", "write_record", "read_tir", "write_tir", "__version__",
-    *_LAZY,
-]
+def __dir__():
+    return sorted(set(globals()) | set(__all__))
