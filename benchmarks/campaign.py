@@ -8,8 +8,9 @@ and prints JSON::
 
 Fields: ``wall_s`` (first run), ``tasks_wall_s`` (time until every test is stored),
 ``tasks_sum_s`` (sum of the per-test compute times, as the workers measured them),
-``identify_s`` (identification, derivation, tables, .tir and TYDEX files), ``per_kind_s``
-(mean compute time of each test kind), ``resume_wall_s`` (second run, nothing to compute).
+``identify_s`` (identification, derivation, tables, .tir and TYDEX files), ``report_s``
+(Markdown/HTML report with plots), ``per_kind_s`` (mean compute time of each test kind),
+``resume_wall_s`` (second run: nothing to compute, the report is redrawn, ``resume_report_s``).
 When the FE and SPH rigs land, their presets report the same fields; the split by backend is
 ``per_kind_s``.
 """
@@ -60,9 +61,10 @@ def main(argv=None) -> dict:
         "tasks": first.total, "ran": len(first.ran), "failed": len(first.failed),
         "jobs": args.jobs or os.cpu_count(), "wall_s": wall,
         "tasks_wall_s": first.simulate_s, "tasks_sum_s": first.simulate_cpu_s,
-        "identify_s": first.identify_s,
+        "identify_s": first.identify_s, "report_s": first.report_s,
         "per_kind_s": {k: sum(v) / len(v) for k, v in sorted(kinds.items())},
-        "resume_wall_s": resume, "resume_ran": len(second.ran),
+        "resume_wall_s": resume, "resume_report_s": second.report_s,
+        "resume_ran": len(second.ran),
         "numba_threads": os.environ.get("NUMBA_NUM_THREADS"),
         "python": sys.version.split()[0], "machine": platform.machine(),
         "cpus": os.cpu_count(),
