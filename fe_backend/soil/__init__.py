@@ -2,14 +2,18 @@
 
 Public names: :class:`SoilCard`, :class:`StudyCard`, :func:`load_study_cards` (material cards),
 :class:`SoilParticles`, :func:`lattice_block` (particle state), :class:`Box` (rigid box),
-:class:`SPHSettings`, :class:`SPHSolver` (the solver). The kernels are in
-``fe_backend/_kernels/sph_*.py``.
+:class:`SPHSettings`, :class:`SPHSolver` (the solver), :class:`CircularPlate` (a rigid tool),
+:class:`PressureSinkageRig` (virtual bevameter writing ``pressure_sinkage`` records). The
+kernels are in ``fe_backend/_kernels/sph_*.py``.
 """
 
 from .box import FACES, Box
 from .materials import SoilCard, StudyCard, drucker_prager_constants, load_study_cards
 from .particles import SoilParticles, lattice_block
+from .rigs import PRESETS, PressureSinkageRig
 from .solver import SPHSettings, SPHSolver
+from .tools import CircularPlate
 
 __all__ = ["FACES", "Box", "SoilCard", "StudyCard", "drucker_prager_constants",
-           "load_study_cards", "SoilParticles", "lattice_block", "SPHSettings", "SPHSolver"]
+           "load_study_cards", "SoilParticles", "lattice_block", "SPHSettings", "SPHSolver",
+           "CircularPlate", "PressureSinkageRig", "PRESETS"]
