@@ -697,21 +697,25 @@ def read_inputs_json(path) -> tuple[dict, dict]:
     return inputs, masses
 
 
-# record kind -> (procedure, decay suffix or None, {procedure symbol: derive input})
-_RECORD_KINDS = {
-    "vertical_stiffness": ("vertical_stiffness_ramp", None, {"k_tot": "k_tot"}),
-    "drum_cleat": ("drum_cleat_first_mode", None, {"f": "f"}),
-    "rotational_step_release": ("rotational_step_release", "btheta", {"k_btheta": "k_btheta"}),
-    "translational_step_release": ("translational_step_release", "by", {"k_by": "k_by"}),
-    "camber_step_release": ("camber_step_release", "bgamma", {"k_bgamma": "k_bgamma"}),
-    "lateral_step_release": ("lateral_stiffness_rigid", "l", {"k_l": "k_l"}),
-    "lateral_step_release_soil": ("lateral_stiffness_soil", "l_soil",
-                                  {"k_l_tot_soil": "k_l_tot_soil"}),
-    "soil_vertical_stiffness": ("soil_vertical_stiffness", None, {"k_soil": "k_soil"}),
-    "slip_sweep": ("longitudinal_slip_sweep", None, {"k_k": "k_k_soil"}),
-    "cornering_sweep": ("cornering_sweep", None, {"k_f": "k_f_soil", "k_M": "k_M_soil"}),
-    "rolling_resistance": ("rolling_resistance", None, {"rrc": "RRC_soil"}),
+# record kind -> (decay suffix or None, {procedure output symbol: derive input}); which
+# procedure runs a kind, with which columns and rig keys, is procedures.RECORD_KINDS' business
+_RECORD_OUTPUTS = {
+    "vertical_stiffness": (None, {"k_tot": "k_tot"}),
+    "drum_cleat": (None, {"f": "f"}),
+    "rotational_step_release": ("btheta", {"k_btheta": "k_btheta"}),
+    "translational_step_release": ("by", {"k_by": "k_by"}),
+    "camber_step_release": ("bgamma", {"k_bgamma": "k_bgamma"}),
+    "lateral_step_release": ("l", {"k_l": "k_l"}),
+    "lateral_step_release_soil": ("l_soil", {"k_l_tot_soil": "k_l_tot_soil"}),
+    "soil_vertical_stiffness": (None, {"k_soil": "k_soil"}),
+    "slip_sweep": (None, {"k_k": "k_k_soil"}),
+    "cornering_sweep": (None, {"k_f": "k_f_soil", "k_M": "k_M_soil"}),
+    "rolling_resistance": (None, {"rrc": "RRC_soil"}),
 }
+# slip-sweep rig entries that are derive inputs themselves: rig key -> (input, factor)
+_SLIP_RIG_INPUTS = {"contact_half_length_m": ("2a_soil", 2.0),
+                    "tread_speed_m_per_s": ("v_tr", 1.0),
+                    "effective_radius_m": ("R_e_soil", 1.0)}
 
 
 def records_to_inputs(directory, masses: Mapping[str, float]) -> dict:
@@ -719,20 +723,26 @@ def records_to_inputs(directory, masses: Mapping[str, float]) -> dict:
     sidecar, :mod:`rigidring.records`) and collect the outputs per condition as
     :func:`derive_tables` inputs.
 
-    The record's ``kind`` selects the procedure (:data:`_RECORD_KINDS`); its ``condition``
-    (``load_N``, ``pressure_Pa``) the row. Free decays contribute ``zeta_X`` and ``omega_n_X``
-    (mass-free), so that the damping is formed by :func:`derive_tables` with the masses given
-    there. The step-release procedures are given the oscillating mass from ``masses``
-    (``I_by``, ``m_translational``, ``I_bx``, ``m_wheel``). Slip sweeps take ``radius_m`` from
-    the rig, and ``contact_half_length_m``, ``tread_speed_m_per_s``, ``effective_radius_m``
-    when present; the soil lateral test takes ``k_l`` from the rigid-ground record of the same
-    condition. ``zeta_vertical`` is not measured by these records: give it in ``common``.
+    Each record goes through :func:`identify.procedures.from_record` (the one mapping from
+    record kind to procedure, columns and rig keys: :data:`identify.procedures.RECORD_KINDS`);
+    this function only adds what the chain needs on top. The record's ``condition``
+    (``load_N``, ``pressure_Pa``) selects the row. Free decays contribute ``zeta_X`` and
+    ``omega_n_X`` (mass-free), so that the damping is formed by :func:`derive_tables` with the
+    masses given there. The step-release procedures are given the oscillating mass from
+    ``masses`` (``I_by``, ``m_translational``, ``I_bx``, ``m_wheel``; a mass given here takes
+    precedence over the record's rig ``mass_kg`` / ``inertia_kg_m2``). Slip sweeps take
+    ``radius_m`` from the rig, and pass ``contact_half_length_m`` (as ``2a_soil``),
+    ``tread_speed_m_per_s`` (``v_tr``) and ``effective_radius_m`` (``R_e_soil``) on when
+    present; the soil lateral test takes ``k_l`` from the rigid-ground record of the same
+    condition (else the rig's ``k_l_N_per_m``). ``zeta_vertical`` is not measured by these
+    records: give it in ``common``.
 
     Raises
     ------
     ValueError
-        An empty directory, a record of unknown kind or without load and pressure, two
-        records of one kind at one condition; record errors name the file.
+        An empty directory, a record of a kind the chain does not use or without load and
+        pressure, two records of one kind at one condition; the procedures' errors
+        (:class:`identify.signals.IdentificationError`, a ``ValueError``) name the file.
     """
     from pathlib import Path
 
@@ -749,9 +759,9 @@ def records_to_inputs(directory, masses: Mapping[str, float]) -> dict:
     recs = []
     for path in paths:
         rec = read_record(path)
-        if rec.kind not in _RECORD_KINDS:
+        if rec.kind not in _RECORD_OUTPUTS:
             raise ValueError(f"{path}: record kind {rec.kind!r} is not used by the derivation "
-                             f"chain (known: {', '.join(sorted(_RECORD_KINDS))})")
+                             f"chain (known: {', '.join(sorted(_RECORD_OUTPUTS))})")
         cond = rec.condition
         if "load_N" not in cond or "pressure_Pa" not in cond:
             raise ValueError(f"{path}: the sidecar's condition needs load and pressure")
@@ -766,50 +776,21 @@ def records_to_inputs(directory, masses: Mapping[str, float]) -> dict:
                              f"pressure {key[1]:g} Pa")
         seen.add((rec.kind, key))
         vals = out.setdefault(key, {})
-        col = rec.columns
-        name, x, mapping = _RECORD_KINDS[rec.kind]
-        func = getattr(P, name)
-        rig = rec.rig
-
-        def need(c, path=path):
-            if c not in col:
-                raise ValueError(f"{path}: record has no column {c!r} (has "
-                                 f"{', '.join(col)})")
-            return col[c]
-        if rec.kind == "vertical_stiffness":
-            r = func(need("deflection"), need("force"))
-        elif rec.kind == "drum_cleat":
-            r = func(rec.t, need("force"), drum_speed_rad_per_s=float(rig["drum_speed_rad_per_s"]),
-                     drum_radius_m=rig.get("drum_radius_m"), wheel_radius_m=rig.get("wheel_radius_m"))
-        elif rec.kind in ("rotational_step_release", "camber_step_release"):
-            angle = "theta" if x == "btheta" else "gamma"
-            r = func(rec.t, need("moment"), need(angle),
-                     inertia_kg_m2=_need(masses, _DECAY[x][1], "masses"))
-        elif rec.kind in ("translational_step_release", "lateral_step_release"):
-            r = func(rec.t, need("force"), need("y"), mass_kg=_need(masses, _DECAY[x][1], "masses"))
-        elif rec.kind == "lateral_step_release_soil":
-            k_l = vals.get("k_l", rig.get("k_l_N_per_m"))
-            if k_l is None:
-                raise ValueError(f"{path}: no rigid-ground lateral record at this condition and "
-                                 "no rig k_l_N_per_m")
-            r = func(rec.t, need("force"), need("y"), mass_kg=_need(masses, "m_wheel", "masses"),
-                     k_l_N_per_m=float(k_l))
-        elif rec.kind == "soil_vertical_stiffness":
-            r = func(need("sinkage"), need("force"))
-        elif rec.kind == "slip_sweep":
-            if "radius_m" not in rig:
-                raise ValueError(f"{path}: slip sweep needs rig radius_m")
-            r = func(need("v"), need("omega"), need("fx"), radius_m=float(rig["radius_m"]))
-            if "contact_half_length_m" in rig:
-                vals["2a_soil"] = 2.0 * float(rig["contact_half_length_m"])
-            if "tread_speed_m_per_s" in rig:
-                vals["v_tr"] = float(rig["tread_speed_m_per_s"])
-            if "effective_radius_m" in rig:
-                vals["R_e_soil"] = float(rig["effective_radius_m"])
-        elif rec.kind == "cornering_sweep":
-            r = func(need("alpha"), need("fy"), col.get("mz"))
-        else:
-            r = func(rec.t, need("fx"), need("fz"))
+        x, mapping = _RECORD_OUTPUTS[rec.kind]
+        kw: dict = {}
+        if x is not None:
+            m_key, rotation = _DECAY[x][1], _DECAY[x][2]
+            if masses.get(m_key) is not None:
+                kw["inertia_kg_m2" if rotation else "mass_kg"] = _need(masses, m_key, "masses")
+            elif ("inertia_kg_m2" if rotation else "mass_kg") not in rec.rig:
+                _need(masses, m_key, "masses")  # names the missing mass
+        if rec.kind == "lateral_step_release_soil" and "k_l" in vals:
+            kw["k_l_N_per_m"] = float(vals["k_l"])
+        r = P.from_record(rec, where=str(path), **kw)
+        if rec.kind == "slip_sweep":
+            for rig_key, (target, factor) in _SLIP_RIG_INPUTS.items():
+                if rig_key in rec.rig:
+                    vals[target] = factor * float(rec.rig[rig_key])
         for sym, target in mapping.items():
             if sym in r:
                 vals[target] = float(r[sym])
