@@ -64,6 +64,8 @@ def register(sub) -> None:
         "every parameter against load and pressure beside the reference, and the table of "
         "differences with the audit findings on the reference marked. Needs matplotlib.")
     rep.add_argument("dir", metavar="DIR", help="campaign folder (the --out of campaign run)")
+    rep.add_argument("--force", action="store_true",
+                     help="redraw even if the results did not change since the last report")
     rep.add_argument("--json", action="store_true", help="print the written paths as JSON")
     rep.set_defaults(handler=_report)
 
@@ -144,7 +146,7 @@ def _report(args: argparse.Namespace) -> int:
 
     if not report_available():
         raise ValueError("the report needs matplotlib: pip install 'rigidring[plot]'")
-    paths = write_report(args.dir)
+    paths = write_report(args.dir, force=args.force)
     if args.json:
         print_json(paths)
     else:

@@ -180,8 +180,12 @@ def _audit_notes(campaign: dict, comparison: list) -> dict:
     return notes
 
 
-def write_report(out) -> dict:
+def write_report(out, *, force: bool = False) -> dict:
     """Write the report of the finished campaign in folder ``out``; returns the paths.
+
+    The report is redrawn only when the campaign's results (``campaign.json``,
+    ``identification.json``, ``comparison.json``) or this module changed since it was last
+    written (``report/inputs.sha256``), or with ``force=True``.
 
     Raises
     ------
@@ -198,10 +202,22 @@ def write_report(out) -> dict:
     if missing:
         raise ValueError(f"{out}: not a finished campaign (missing {', '.join(missing)}); run "
                          "`rigidring campaign run --out DIR` to the end first")
-    campaign, ident, comparison = (json.loads(p.read_text()) for p in need)
-    plt = _plt()
     rdir = out / "report"
     img = rdir / "img"
+    # unchanged inputs and report code: the report on disk is current
+    import hashlib
+
+    h_in = hashlib.sha256(Path(__file__).read_bytes())
+    for p in need:
+        h_in.update(p.read_bytes())
+    stamp = rdir / "inputs.sha256"
+    if not force and stamp.is_file() and stamp.read_text().strip() == h_in.hexdigest() \
+            and (rdir / "report.html").is_file() and (rdir / "report.md").is_file():
+        return {"markdown": str(rdir / "report.md"), "html": str(rdir / "report.html"),
+                "images": sorted(str(p) for p in img.glob("*.png")), "reused": True}
+    stamp.unlink(missing_ok=True)
+    campaign, ident, comparison = (json.loads(p.read_text()) for p in need)
+    plt = _plt()
     img.mkdir(parents=True, exist_ok=True)
     figures = []  # (section, title, file, caption)
     for entry in ident:
@@ -283,8 +299,9 @@ def write_report(out) -> dict:
           "document.body.setAttribute('data-images-loaded',n+'/'+im.length);});</script>",
           "</body></html>"]
     _atomic(rdir / "report.html", ("\n".join(h) + "\n").encode())
+    _atomic(stamp, (h_in.hexdigest() + "\n").encode())
     return {"markdown": str(rdir / "report.md"), "html": str(rdir / "report.html"),
-            "images": sorted(str(p) for p in img.glob("*.png"))}
+            "images": sorted(str(p) for p in img.glob("*.png")), "reused": False}
 
 
 def _atomic(path: Path, data: bytes) -> None:

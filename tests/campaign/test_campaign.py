@@ -242,6 +242,10 @@ def test_report_markdown_and_self_contained_html(reference):
     assert len(links) == len(imgs) and all((Path(rep["markdown"]).parent / x).is_file()
                                            for x in links)
     assert "unit_inconsistency (Table 6-3 c_bz)" in md
+    # unchanged results: the report on disk is reused, not redrawn
+    from rigidring.campaign.report import write_report
+
+    assert rep["reused"] is False and write_report(out)["reused"] is True
 
 
 def test_report_loads_in_headless_chromium(reference, tmp_path):
