@@ -3,7 +3,8 @@ settings (SI, defaults as in the reference study) with ``run(tire) -> dict`` ret
 :class:`rigidring.records.Record` (``"record"``), the headline result and run statistics."""
 
 from .belt import BeltStepReleaseRig
+from .drum import DrumCleatRig
 from .lateral import LateralStiffnessRig
 from .vertical import VerticalStiffnessRig
 
-__all__ = ["VerticalStiffnessRig", "LateralStiffnessRig", "BeltStepReleaseRig"]
+__all__ = ["VerticalStiffnessRig", "LateralStiffnessRig", "BeltStepReleaseRig", "DrumCleatRig"]

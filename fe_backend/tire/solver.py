@@ -479,7 +479,8 @@ class ExplicitSolver:
             probes: dict[str, Callable[["ExplicitSolver"], float]] | None = None,
             check_every: int = 50, check_floor_J: float = 1e-9,
             stop_when: Callable[["ExplicitSolver"], bool] | None = None) -> RunResult:
-        """Integrate to ``t_end_s`` (s), recording every ``output_interval_s`` (s).
+        """Integrate to ``t_end_s`` (s), recording every ``output_interval_s`` (s) (rounded to
+        a whole number of steps, so that the samples are exactly uniform).
 
         ``probes`` maps a column name (with its unit token, e.g. ``"deflection_m"``) to a
         function of the solver. The energy balance and finiteness are checked every
@@ -509,7 +510,8 @@ class ExplicitSolver:
         cols += list(probes)
         hist: dict[str, list] = {c: [] for c in cols}
         max_err = 0.0
-        next_out = self.t
+        # outputs every n_out steps: exactly uniform sampling (what an FFT needs)
+        n_out = max(1, int(round(output_interval_s / self.dt)))
         wall0 = _time.perf_counter()
         n_el = sum(es.n_elements for es in self.model.element_sets)
         steps0 = self.steps
@@ -519,8 +521,7 @@ class ExplicitSolver:
             if self.steps % check_every == 0:
                 err = self._check(check_floor_J)
                 max_err = max(max_err, err)
-            if self.t >= next_out - 0.5 * self.dt:
-                next_out += output_interval_s
+            if (self.steps - steps0) % n_out == 0:
                 err = self._check(check_floor_J)
                 max_err = max(max_err, err)
                 en = self.energy

@@ -84,3 +84,20 @@ def test_belt_step_release_on_a_tiny_tire_closes_energy_and_identifies(mode, sym
     assert out["run"]["steady_response"] > 0 and out["stiffness"] > 0
     k = from_record(out["record"]).value[symbol]
     assert k == pytest.approx(out["stiffness"], rel=0.3)
+
+
+@pytest.mark.slow
+def test_drum_cleat_rig_on_a_tiny_tire_runs_with_closed_energy_and_uniform_record():
+    """Drum-cleat machinery (press on the drum, free spin with matching initial spin, drum at
+    speed, cleat strike): the energy balance (spin energy given at the start counted as
+    initial kinetic energy) closes within 2 %, the load is reached, and the record is sampled
+    uniformly (identify's FFT requirement) and has the drum speed in its rig settings."""
+    from fe_backend.rigs.drum import DrumCleatRig
+
+    out = DrumCleatRig(load_N=3000.0, inflation_s=0.008, settle_s=0.004, roll_s=0.04,
+                       cleat_lead_s=0.01, threads=1).run(tiny_tire())
+    assert out["run"]["reached_load"]
+    assert out["run"]["energy_balance_error_1"] < 0.02
+    t = out["record"].columns["t"]
+    assert np.allclose(np.diff(t), np.diff(t).mean(), rtol=1e-9)
+    assert out["record"].rig["drum_speed_rad_per_s"] == pytest.approx(5.55)
