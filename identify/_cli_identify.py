@@ -32,6 +32,9 @@ KINDS = {
     "cornering-sweep": ("cornering_sweep", "one row per slip angle: alpha (rad), fy (N) [, mz "
                         "(N m)]", "k_f, k_M (Eq. 6-52, 6-53)"),
     "rolling-resistance": ("rolling_resistance", "t, fx (N), fz (N)", "rrc (Eq. 6-55)"),
+    "rolling-resistance-multipass": ("rolling_resistance_multipass", "t, fx (N), fz (N), pass "
+                                     "(1: pass number 1, 2, ..., one block of rows per pass)",
+                                     "rrc of each pass over the same soil (Table 6-18)"),
     "pressure-sinkage": ("pressure_sinkage", "z (m), p (Pa) [, b (m) per row]; or rig "
                          "plate_size_m", "Bekker k_c, k_phi, n (Eq. 4-1)"),
     "shear-box": ("shear_box", "sigma (Pa), j (m), tau (Pa), rows grouped by sigma",

@@ -734,10 +734,32 @@ RECORD_KINDS = {
                    ("radius_m", "[contact_half_length_m]", "[tread_speed_m_per_s]")),
     "cornering_sweep": ("cornering_sweep", {"alpha": "rad", "fy": "N", "[mz]": "N_m"}, ()),
     "rolling_resistance": ("rolling_resistance", {"fx": "N", "fz": "N"}, ()),
+    "rolling_resistance_multipass": ("rolling_resistance_multipass",
+                                     {"fx": "N", "fz": "N", "pass": "1"}, ()),
     "pressure_sinkage": ("pressure_sinkage", {"z": "m", "p": "Pa", "[b]": "m"},
                          ("[plate_size_m]",)),
     "shear_box": ("shear_box", {"sigma": "Pa", "j": "m", "tau": "Pa"}, ()),
 }
+
+
+def _split_passes(t, fx, fz, pass_no, where):
+    """Rows of a multi-pass record grouped by their ``pass`` number (1, 2, ...), in order.
+
+    Each pass must be one contiguous block of rows, numbered 1, 2, ... without gaps."""
+    p = np.asarray(pass_no, dtype=float)
+    if not np.all(p == np.round(p)) or p.min() < 1:
+        raise IdentificationError(f"{where}: column 'pass' must hold whole pass numbers 1, 2, "
+                                  f"... (got {p[~(p == np.round(p))][:1].tolist() or p.min()})")
+    p = p.astype(int)
+    if np.any(np.diff(p) < 0):
+        i = int(np.argmax(np.diff(p) < 0)) + 1
+        raise IdentificationError(f"{where}: passes must come in order, one block of rows each; "
+                                  f"row {i + 1} goes back from pass {p[i - 1]} to {p[i]}")
+    numbers = np.unique(p)
+    if not np.array_equal(numbers, np.arange(1, numbers.size + 1)):
+        raise IdentificationError(f"{where}: pass numbers must run 1..N without gaps, got "
+                                  f"{numbers.tolist()}")
+    return [(t[p == k], fx[p == k], fz[p == k]) for k in numbers]
 
 
 def from_record(record, kind: str | None = None, *, mass_kg: float | None = None,
@@ -839,6 +861,8 @@ def from_record(record, kind: str | None = None, *, mass_kg: float | None = None
         return func(data["alpha"], data["fy"], data.get("mz"))
     if kind == "rolling_resistance":
         return func(t, data["fx"], data["fz"])
+    if kind == "rolling_resistance_multipass":
+        return func(_split_passes(t, data["fx"], data["fz"], data["pass"], where))
     if kind == "pressure_sinkage":
         z, p = data["z"], data["p"]
         if "b" in data:

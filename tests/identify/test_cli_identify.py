@@ -187,3 +187,54 @@ def test_soil_and_sweep_kinds_through_the_cli(tmp_path, capsys):
     code, out, err = _run(capsys, "identify", "rolling-resistance", str(csv))
     assert code == 0, err
     assert "rrc = 0.23" in out
+
+
+def _multipass_record(tmp_path, ratios, *, pass_col=None, name="mp"):
+    """Three consecutive passes over the same soil, each a start-up transient (time constant
+    0.2 s) to F_x = -rrc F_z with 1 % noise; continuous time, a ``pass_1`` column numbering
+    the block of rows of each pass."""
+    rng = np.random.default_rng(5)
+    ts, fxs, fzs, ps = [], [], [], []
+    for i, rrc in enumerate(ratios, start=1):
+        t = np.arange(0, 3.0, 1e-3)
+        fz = 6000 + 30 * rng.standard_normal(t.size)
+        fx = -rrc * 6000 * (1 - np.exp(-t / 0.2)) + 0.01 * rrc * 6000 * rng.standard_normal(t.size)
+        ts.append(t + 3.0 * (i - 1))
+        fxs.append(fx)
+        fzs.append(fz)
+        ps.append(np.full(t.size, float(i)))
+    cols = {"t_s": np.concatenate(ts), "fx_N": np.concatenate(fxs), "fz_N": np.concatenate(fzs),
+            "pass_1": np.concatenate(ps) if pass_col is None else pass_col}
+    return _write(tmp_path, name, "rolling_resistance_multipass", cols)
+
+
+def test_rolling_resistance_multipass_kind(tmp_path, capsys):
+    """``rigidring identify rolling-resistance-multipass``: three passes (rrc 0.238, 0.214,
+    0.190, the decreasing trend of Table 6-18 on compacted soil) come back each within 1 %
+    with a standard error (MSER-truncated mean over batch means, Eq. 6-55 per pass)."""
+    ratios = (0.238, 0.214, 0.190)
+    csv = _multipass_record(tmp_path, ratios)
+    code, out, err = _run(capsys, "identify", "rolling-resistance-multipass", str(csv), "--json")
+    assert code == 0, err
+    vals = json.loads(out)["values"]
+    assert sorted(vals) == ["rrc_pass1", "rrc_pass2", "rrc_pass3"]
+    for i, rrc in enumerate(ratios, start=1):
+        v = vals[f"rrc_pass{i}"]
+        assert v["value"] == pytest.approx(rrc, rel=0.01)
+        assert 0 < v["std"] < 0.01 * rrc
+        assert v["unit"] == "1"
+
+
+def test_rolling_resistance_multipass_bad_pass_column(tmp_path, capsys):
+    """A pass column that is not whole numbers 1..N in contiguous blocks is refused, naming
+    the column; a record without it names the column and unit it needs."""
+    n = 3000
+    bad = np.concatenate([np.full(n, 1.0), np.full(n, 3.0), np.full(n, 2.0)])
+    csv = _multipass_record(tmp_path, (0.2, 0.2, 0.2), pass_col=bad)
+    code, _, err = _run(capsys, "identify", "rolling-resistance-multipass", str(csv))
+    assert code == 2 and "passes must come in order" in err, err
+    t = np.arange(0, 3.0, 1e-3)
+    csv = _write(tmp_path, "nopass", "rolling_resistance_multipass",
+                 {"t_s": t, "fx_N": -0.2 * 6000 * np.ones(t.size), "fz_N": 6000 * np.ones(t.size)})
+    code, _, err = _run(capsys, "identify", "rolling-resistance-multipass", str(csv))
+    assert code == 2 and "needs column 'pass' in '1'" in err, err
