@@ -101,3 +101,18 @@ def test_drum_cleat_rig_on_a_tiny_tire_runs_with_closed_energy_and_uniform_recor
     t = out["record"].columns["t"]
     assert np.allclose(np.diff(t), np.diff(t).mean(), rtol=1e-9)
     assert out["record"].rig["drum_speed_rad_per_s"] == pytest.approx(5.55)
+
+
+@pytest.mark.slow
+def test_lateral_rig_on_a_tiny_tire_runs_with_closed_energy():
+    """Lateral step-release machinery (press, load control, lateral load, release): the energy
+    balance closes within 2 %, the load is reached, the wheel moves the way it is pushed
+    (k_l > 0) and the record carries the oscillating mass for identify."""
+    from fe_backend.rigs import LateralStiffnessRig
+
+    out = LateralStiffnessRig(load_N=2000.0, lateral_force_N=500.0, ramp_s=0.02, hold_s=0.05,
+                              release_s=0.03, threads=1).run(tiny_tire())
+    assert out["run"]["reached_load"]
+    assert out["run"]["energy_balance_error_1"] < 0.02
+    assert out["k_l_N_per_m"] > 0
+    assert out["record"].rig["mass_kg"] > 30.0  # rim 30 kg + bead nodes
