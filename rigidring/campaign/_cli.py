@@ -43,6 +43,10 @@ def register(sub) -> None:
     r.add_argument("--out", required=True, metavar="DIR",
                    help="campaign folder (created; holds store/, tables/, tir/, records/, "
                    "logs/)")
+    r.add_argument("--store", default=None, metavar="STORE_DIR",
+                   help="results store folder (default DIR/store); campaigns sharing a store "
+                   "share every test with the same inputs, e.g. rigid-ground tests across "
+                   "soils")
     r.add_argument("--jobs", type=int, default=None, metavar="N",
                    help="local worker processes (default: all cores; 1 runs in this process)")
     r.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
@@ -88,7 +92,7 @@ def _run(args: argparse.Namespace) -> int:
     c = Campaign(args.tire, args.soil, args.preset, args.out,
                  loads_N=None if args.loads_kN is None else [x * 1e3 for x in args.loads_kN],
                  pressures_Pa=None if args.pressures_kPa is None
-                 else [x * 1e3 for x in args.pressures_kPa])
+                 else [x * 1e3 for x in args.pressures_kPa], store=args.store)
     s = run_campaign(c, jobs=args.jobs, scheduler=args.scheduler, quiet=args.quiet,
                      report=not args.no_report)
     if args.json:

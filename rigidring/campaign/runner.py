@@ -12,7 +12,7 @@ condition is one task (:mod:`rigidring.campaign.tasks`). :func:`run_campaign`:
 3. identifies every record (its preset's ``identify`` function), derives the in-plane and
    out-of-plane tables (:func:`identify.derive.derive_tables`) and writes::
 
-       <out>/store/                 the results store (rigidring.store)
+       <out>/store/                 the results store (rigidring.store; or ``store=``)
        <out>/records/<kind>_<load>N_<pressure>Pa.csv/.json    the test records
        <out>/records/<kind>_<load>N_<pressure>Pa.tdx          the same, as TYDEX
        <out>/identification.json    every procedure result, per record
@@ -91,6 +91,10 @@ class Campaign:
         Output folder (the store lives in ``out/store``).
     code_version : str, optional
         Override of the computed code fingerprint in the store keys.
+    store : str or Path, optional
+        Results store folder (default ``out/store``). Campaigns that share a store share
+        every test with the same inputs (e.g. the rigid-ground tests of campaigns on two
+        soils).
     """
 
     tire: str
@@ -100,6 +104,7 @@ class Campaign:
     loads_N: Sequence[float] | None = None
     pressures_Pa: Sequence[float] | None = None
     code_version: str | None = None
+    store: Path | None = None
     _tasks: list = field(default_factory=list, init=False, repr=False)
 
     def __post_init__(self):
@@ -116,6 +121,7 @@ class Campaign:
         self.pressures_Pa = _axis("pressures_Pa", self.preset.pressures_Pa
                                   if self.pressures_Pa is None else self.pressures_Pa, "Pa")
         self.out = Path(self.out)
+        self.store = (self.out / "store") if self.store is None else Path(self.store)
 
     def tasks(self) -> list[TaskRef]:
         """Every task, ordered by condition (load, pressure) then preset test order."""
@@ -137,7 +143,7 @@ class Campaign:
     def definition(self) -> dict:
         return {"format": CAMPAIGN_FORMAT, "tire": self.tire, "soil": self.soil,
                 "preset": self.preset.as_dict(), "loads_N": list(self.loads_N),
-                "pressures_Pa": list(self.pressures_Pa),
+                "pressures_Pa": list(self.pressures_Pa), "store": str(self.store.resolve()),
                 "tasks": [{"key": t.key, "kind": t.kind, "load_N": t.load_N,
                            "pressure_Pa": t.pressure_Pa} for t in self.tasks()]}
 
@@ -272,7 +278,7 @@ def run_campaign(campaign: Campaign, *, jobs: int | None = None, scheduler=None,
     t_start = time.perf_counter()
     out = campaign.out
     out.mkdir(parents=True, exist_ok=True)
-    store = Store(out / "store")
+    store = Store(campaign.store)
     log, handler, log_path = _logger(out)
     summary = RunSummary(log=str(log_path))
     try:
@@ -548,7 +554,7 @@ def campaign_status(out) -> dict:
         raise CampaignError(f"{out}: not a campaign folder (no campaign.json); run "
                             "`rigidring campaign run --out DIR` first")
     doc = json.loads(path.read_text())
-    store = Store(out / "store")
+    store = Store(doc.get("store") or out / "store")
     tasks = doc["tasks"]
     st = {s.key: s for s in store.status([t["key"] for t in tasks])}
     rows, counts = [], {k: 0 for k in ("done", "running", "missing", "failed", "corrupt")}

@@ -373,3 +373,17 @@ def test_progress_bar_on_a_terminal_only(reference, tmp_path):
     assert b"16 tests: 0 ran, 16 reused" in res.stdout
     piped = subprocess.run(args, capture_output=True, timeout=300, env=env)
     assert piped.returncode == 0 and b"16/16" not in piped.stderr
+
+
+def test_shared_store_reuses_rigid_ground_tests_across_soils(reference, tmp_path):
+    """Two campaigns on different soils with one store: the second reruns nothing, since the
+    smoke preset's tests are all on rigid ground (their keys do not include the soil)."""
+    ref_out, _ = reference
+    shared = tmp_path / "shared_store"
+    shutil.copytree(ref_out / "store", shared)
+    c = Campaign("hlfs", "lete_sand", "rigid-ring-smoke", tmp_path / "sand", loads_N=LOADS,
+                 pressures_Pa=PRESSURES, code_version=CODE, store=shared)
+    summary = run_campaign(c, jobs=1, quiet=True, report=False)
+    assert summary.ran == [] and summary.cached == 16
+    assert _files(tmp_path / "sand") == _files(ref_out)
+    assert campaign_status(tmp_path / "sand")["counts"]["done"] == 16
