@@ -88,7 +88,7 @@ def road_at(x_m, x0_m, inv_dx_per_m, row):
     return row[i] * (1.0 - f) + row[i + 1] * f
 
 
-@njit_serial
+@njit_inline
 def evaluate(x, u, p, road, dxdt, y):
     """Equations of motion and outputs of the rigid-ring tire at state ``x``, input ``u``.
 
