@@ -140,10 +140,17 @@ class Campaign:
                                                    input_hash(inputs)))
         return list(self._tasks)
 
+    def _store_ref(self) -> str:
+        # inside the campaign folder: relative, so that a copied folder keeps its own store
+        try:
+            return str(self.store.resolve().relative_to(self.out.resolve()))
+        except ValueError:
+            return str(self.store.resolve())
+
     def definition(self) -> dict:
         return {"format": CAMPAIGN_FORMAT, "tire": self.tire, "soil": self.soil,
                 "preset": self.preset.as_dict(), "loads_N": list(self.loads_N),
-                "pressures_Pa": list(self.pressures_Pa), "store": str(self.store.resolve()),
+                "pressures_Pa": list(self.pressures_Pa), "store": self._store_ref(),
                 "tasks": [{"key": t.key, "kind": t.kind, "load_N": t.load_N,
                            "pressure_Pa": t.pressure_Pa} for t in self.tasks()]}
 
@@ -554,7 +561,7 @@ def campaign_status(out) -> dict:
         raise CampaignError(f"{out}: not a campaign folder (no campaign.json); run "
                             "`rigidring campaign run --out DIR` first")
     doc = json.loads(path.read_text())
-    store = Store(doc.get("store") or out / "store")
+    store = Store(out / doc.get("store", "store"))
     tasks = doc["tasks"]
     st = {s.key: s for s in store.status([t["key"] for t in tasks])}
     rows, counts = [], {k: 0 for k in ("done", "running", "missing", "failed", "corrupt")}
