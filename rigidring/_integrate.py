@@ -1,13 +1,20 @@
-"""Compiled kernels of the rigid-ring tire: right-hand side, outputs, fixed-step RK4 integrator.
+"""Compiled kernels of the rigid-ring tire: right-hand side, outputs, fixed-step integrators.
 
 Flat arrays and scalars only; :mod:`rigidring.model` owns the parameter packing, names and the
 Python API. Index constants below are the single definition of the layouts.
 
-Integration scheme: classical 4th-order Runge-Kutta with a fixed step. Its stability interval on
-the imaginary axis is ``|omega dt| < 2.83``; the stiffest HLFS modes (rim-belt relative
-translation ~850 rad/s, belt vertical ~570 rad/s) give ``omega dt < 0.1`` at ``dt = 0.1 ms``,
-far inside it, and the tread relaxation (real eigenvalue ``-|V|/sigma``) is slow. Global error
-O(dt^4); the energy drift of an undamped oscillation per unit time is O(omega^6 dt^5).
+Integration schemes (``RigidRingModel.simulate(method=...)``):
+
+* ``integrate_rk4`` (``"rk4"``, the accurate default): classical 4th-order Runge-Kutta with a
+  fixed step, 4 rhs evaluations per step. Its stability interval on the imaginary axis is
+  ``|omega dt| < 2.83``; the stiffest HLFS modes (rim-belt relative translation ~850 rad/s,
+  belt vertical ~570 rad/s) give ``omega dt < 0.1`` at ``dt = 0.1 ms``, far inside it, and the
+  tread relaxation (real eigenvalue ``-|V|/sigma``) is slow. Global error O(dt^4); the energy
+  drift of an undamped oscillation per unit time is O(omega^6 dt^5).
+* ``integrate_verlet`` (``"verlet"``, real time): velocity Verlet for the mechanical DOFs with
+  the damper forces at a predicted velocity and an exact exponential step of the tread
+  relaxation, one rhs evaluation per step; second order, symplectic without damping, stable
+  for ``omega dt < 2 / (1 + 2 zeta)`` roughly (table in its docstring).
 
 References
 ----------

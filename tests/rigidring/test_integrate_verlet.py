@@ -27,7 +27,8 @@ def test_global_error_is_second_order():
     """Velocity Verlet with the dampers at the predicted velocity v_n + h a_n and the exact
     exponential tread update is second order: the error at t = 50 ms of a perturbed rolling
     run (belt vertical, wind-up and lateral offsets; tread relaxation active) against RK4 at
-    dt = 6.25 us, for dt = 0.4, 0.2, 0.1 ms, has log-log slope 2 +- 0.2."""
+    dt = 6.25 us, for dt = 0.4, 0.2, 0.1 ms, has log-log slope 2 +- 0.2 (measured 1.90; the
+    same fit gives 4.13 for RK4)."""
     model, x_eq, u0 = _rolling()
     x0 = x_eq.copy()
     for name, dev in (("z_b_m", 1e-3), ("theta_b_rad", 1e-3), ("y_b_m", 1e-3)):
@@ -90,14 +91,15 @@ def _undamped_energy(dt, t_end=10.0):
 def test_undamped_energy_bounded_without_drift():
     """Without dampers the scheme is velocity Verlet, symplectic: the energy error oscillates
     with amplitude O((omega h)^2) and does not grow. Over 10 s at dt = 0.1 ms the relative
-    error stays below 2e-3 of the vibration energy (measured 1.2e-3, the stiffest mode's
-    (omega h)^2 / 8 ~ 1e-3), the last second's maximum exceeds the first second's by less than
-    20 % (no secular drift), and halving dt divides the bound by 4 +- 0.6 (second order)."""
+    error stays below 2e-3 of the vibration energy (measured 1.70e-3, about
+    (omega_max h)^2 / 4 for the stiffest mode, 865 rad/s), the last second's maximum exceeds
+    the first second's by less than 5 % (measured ratio 0.999: no secular drift), and halving
+    dt divides the bound by 4 +- 0.3 (second order; measured 4.00)."""
     err, first, last = _undamped_energy(1e-4)
     err2, _, _ = _undamped_energy(5e-5, t_end=2.0)
     assert err < 2e-3
-    assert last < 1.2 * first
-    assert err / err2 == pytest.approx(4.0, abs=0.6)
+    assert last < 1.05 * first
+    assert err / err2 == pytest.approx(4.0, abs=0.3)
 
 
 @pytest.mark.parametrize("case,state,k,c,m,t_end", [
@@ -109,7 +111,8 @@ def test_free_decay_frequency_and_damping(case, state, k, c, m, t_end):
     """Rim fixed; a belt DOF released from an offset is a single-DOF oscillator with
     f = sqrt(k/m)/(2 pi), zeta = c/(2 sqrt(k m)) (vertical on the ground: k = k_bz + k_vr,
     c = c_bz + c_vr). At dt = 0.1 ms the Verlet frequency error is (omega h)^2/24 < 2e-4 and
-    the damping error O((omega h)^2); the fitted f is within 0.5 % and zeta within 1 %."""
+    the damping error O((omega h)^2); the fitted f is within 0.5 % and zeta within 1 %
+    (measured: f within 1.4e-4, zeta within 1.5e-3 for the three modes)."""
     model = RigidRingModel(params_from_symbols(HLFS), rim="fixed")
     _, u0 = model.steady_state(6000.0)
     if case == "ground":
