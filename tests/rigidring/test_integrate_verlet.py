@@ -154,3 +154,43 @@ def test_stability_limit_is_omega_h_2():
         growth[wh] = dev[-1] / max(dev[1], 1e-30)
     assert growth[1.6] < 1.0
     assert not growth[2.1] < 1e3  # nan/inf (blown up) also counts as growth
+
+
+def test_saturation_and_lift_off_follow_the_contact_laws():
+    """Friction limit: a locked wheel sliding at 3 m/s keeps |F_x| <= mu_x F_z, reaches the
+    limit, and its tread deflection never exceeds the largest clamp mu_x F_z / k_cx (the
+    exponential tread step stops on the limit of the step's start). Lift-off: a wheel dropped
+    from 50 mm (rim free in z, no spindle load) has F_z = 0 and a frozen tread deflection in
+    flight; it lands at t = sqrt(2 h / g) (the belt's static sag is kept) within one output
+    step of RK4, whose peak contact force it matches within 0.1 % (measured 5621.7 N vs
+    5622.9 N)."""
+    params = params_from_symbols(HLFS)
+    model = RigidRingModel(params, rim=("z",))
+    x, u = model.steady_state(6000.0, speed_m_per_s=3.0)
+    x[I["omega_a_rad_per_s"]] = 0.0
+    x[I["omega_b_rad_per_s"]] = 0.0
+    sim = model.simulate(0.3, x, u, dt_s=1e-4, method="verlet")
+    mu = params.in_plane.mu_x
+    ratio = np.abs(sim["F_x_N"]) / np.maximum(sim["F_z_N"], 1e-9)
+    assert ratio.max() <= mu * (1 + 1e-12)
+    assert ratio[-500:].min() > 0.99 * mu
+    assert np.abs(sim["u_x_m"]).max() <= mu * sim["F_z_N"].max() / HLFS["k_cx"] * (1 + 1e-12)
+
+    x_eq, _ = model.steady_state(6000.0, speed_m_per_s=3.0)
+    h = 0.05
+    x0 = x_eq.copy()
+    sag = HLFS["m_b"] * 9.81 / HLFS["k_bz"]
+    x0[I["z_b_m"]] = HLFS["R"] + h
+    x0[I["z_a_m"]] = HLFS["R"] + h + sag
+    x0[I["u_x_m"]] = 2e-3
+    u0 = model.input_vector()
+    a = model.simulate(0.3, x0, u0, dt_s=1e-4, method="verlet")
+    b = model.simulate(0.3, x0, u0, dt_s=1e-4)
+    t_land = math.sqrt(2 * h / 9.81)
+    flight = a.t_s < t_land - 1e-3
+    assert np.all(a["F_z_N"][flight] == 0.0)
+    assert np.all(a["u_x_m"][flight] == 2e-3)
+    k_a = np.argmax(a["F_z_N"] > 0)
+    k_b = np.argmax(b["F_z_N"] > 0)
+    assert abs(a.t_s[k_a] - t_land) < 2e-3 and abs(k_a - k_b) <= 1
+    assert a["F_z_N"].max() == pytest.approx(b["F_z_N"].max(), rel=1e-3)
