@@ -706,11 +706,13 @@ def log_decrement(
     (:func:`_regrid_extrema`); extrema selected on the fitted envelope rather than the noisy
     amplitudes (which biased sigma low); weighted fits with those known variances, scaled by the
     reduced chi-square when it exceeds 1, and widened by Student-t quantiles for few extrema.
-    Seeded trials (50 seeds, see ``tests/identify/test_signals.py``):
-    the 2-sigma band of ``zeta`` covered the truth in 0.96-1.00 of the records at 1 % and 5 %
-    noise, 1 kHz and 100 Hz; that of ``f_d`` in 0.94-1.00, except 0.86 at 1 kHz with 5 % noise
-    (the extremum timing scatters about 1.5 times the first-order prediction there: an open
-    issue). :func:`damped_sine_fit` remains the recommended estimate.
+    Seeded trials (``tests/identify/test_signals.py``; zeta = 0.05, 50 seeds): the 2-sigma band
+    of ``zeta`` covered the truth in 0.96-1.00 of the records at 1 % and 5 % noise, 1 kHz and
+    100 Hz, that of ``f_d`` in 0.92-1.00 (200 seeds at 5 % noise: zeta 0.98-0.99, f_d
+    0.92-0.94; lightly damped zeta = 0.009 at 2 kHz: 0.91 and 0.92). The extremum timing still
+    scatters more than its first-order prediction when the grid misplaces a window by several
+    samples, so the f_d band is the tighter of the two. :func:`damped_sine_fit` remains the
+    recommended estimate.
 
     Raises
     ------
@@ -734,7 +736,9 @@ def log_decrement(
         raise IdentificationError(
             f"no usable oscillation: {int(good.sum())} extrema found, at least {min_extrema} needed"
         )
-    ext = _regrid_extrema(t, y, ext)
+    for _ in range(2):  # a second pass places the grid with the refined vertices (less
+        # scatter in the grid, fewer misplaced windows: f_d coverage 0.86 -> 0.92)
+        ext = _regrid_extrema(t, y, ext)
     good = ext.ok.copy()
     if good.sum() < min_extrema:
         raise IdentificationError(

@@ -195,9 +195,9 @@ def test_log_decrement_uncertainty_covers(fs, f_n, duration, noise):
     leave-one-out grid t_0 + k tau_d / 2 (an arg-max-centred window contains its own noise
     spike); the envelope fit is weighted with those variances (scaled by the reduced chi-square
     if > 1, widened by Student-t quantiles). The 2-sigma band of zeta must cover the truth in
-    >= 90 % of seeds (it was 0.74-0.90 with residual-scale errors and amplitude-based selection).
-    For f_d the same holds except at 1 kHz with 5 % noise, where the extremum timing scatters
-    ~1.5 x its first-order prediction (measured 0.86): asserted only >= 0.8 there.
+    >= 90 % of seeds (it was 0.74-0.90 with residual-scale errors and amplitude-based selection),
+    and so must that of f_d (timing regression t_k = t_0 + k tau_d / 2 weighted with the
+    vertex timing variances; measured 0.92 at 1 kHz and 5 % noise, the tightest case).
     """
     zeta = 0.05
     f_d = f_n * math.sqrt(1 - zeta**2)
@@ -208,7 +208,7 @@ def test_log_decrement_uncertainty_covers(fs, f_n, duration, noise):
     cov_z = np.mean([abs(r.zeta - zeta) < 2 * r.zeta_std for r in res])
     cov_f = np.mean([abs(r.f_d - f_d) < 2 * r.f_d_std for r in res])
     assert cov_z >= 0.9, cov_z
-    assert cov_f >= (0.8 if (fs, noise) == (1000, 0.05) else 0.9), cov_f
+    assert cov_f >= 0.9, cov_f
 
 
 def _crlb_zeta(t, f_n, zeta, noise):
@@ -259,3 +259,21 @@ def test_fit_is_efficient_at_100hz_5pct_noise():
             assert bound < 0.0125
             assert np.max(np.abs(ez)) < every, np.max(np.abs(ez))
             assert max(abs(r.f_d / f_d - 1) for r in res) < 0.005
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("fs, f_n, zeta, duration", [(1000, 10.0, 0.05, 1.5),
+                                                     (100, 9.3, 0.05, 2.0),
+                                                     (2000, 40.0, 0.009, 1.5)])
+def test_log_decrement_uncertainty_covers_200_seeds(fs, f_n, zeta, duration):
+    """Slow statistics for the log-decrement error model: 200 seeds at 5 % noise; the 2-sigma
+    bands of zeta and f_d cover the truth in >= 90 % (a binomial 95 % band at p = 0.95 and
+    n = 200 reaches down to 0.92), including the study's lightly damped in-plane rotation
+    (zeta = 0.009 at 2 kHz, 50-80 extrema used)."""
+    f_d = f_n * math.sqrt(1 - zeta**2)
+    t = np.arange(0.0, duration, 1.0 / fs)
+    clean = damped_free_decay(t, f_n=f_n, zeta=zeta)
+    res = [log_decrement(t, clean + 0.05 * np.random.default_rng(s).standard_normal(t.size))
+           for s in range(200)]
+    assert np.mean([abs(r.zeta - zeta) < 2 * r.zeta_std for r in res]) >= 0.9
+    assert np.mean([abs(r.f_d - f_d) < 2 * r.f_d_std for r in res]) >= 0.9
