@@ -175,7 +175,8 @@ def test_fit_coverage_100hz_heavier_noise():
     """Slow statistics: 200 seeds at 100 Hz with 5 % noise (9.3 Hz, zeta = 0.05, 2 s): the
     2-sigma band of the fit covers f_d and zeta in >= 90 % of seeds, and the median errors
     stay within 0.5 % and 5 % (single seeds can exceed the zeta tolerance at this noise: the
-    information in 2 s of a decaying 9.3 Hz mode is limited)."""
+    Cramer-Rao bound on std(zeta)/zeta for this record is 3.31 %, see
+    test_fit_is_efficient_at_100hz_5pct_noise)."""
     f_n, zeta = 9.3, 0.05
     f_d = f_n * math.sqrt(1 - zeta**2)
     fit = [s.fit for s in _trials(100, f_n, zeta, 0.05, seeds=200, duration=2.0)]
