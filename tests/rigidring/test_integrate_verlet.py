@@ -194,3 +194,31 @@ def test_saturation_and_lift_off_follow_the_contact_laws():
     k_b = np.argmax(b["F_z_N"] > 0)
     assert abs(a.t_s[k_a] - t_land) < 2e-3 and abs(k_a - k_b) <= 1
     assert a["F_z_N"].max() == pytest.approx(b["F_z_N"].max(), rel=1e-3)
+
+
+@pytest.mark.parametrize("v_roll", [0.0, 0.5, 10.0, 200.0, 5e3])
+def test_tread_step_is_the_exact_solution(v_roll):
+    """For frozen v_s and |V|, du/dt = -v_s - lambda u (lambda = |V|/sigma) has the solution
+    u(h) = u0 e^{-lambda h} - (v_s / lambda)(1 - e^{-lambda h}) (u0 - v_s h at standstill).
+    The kernel's step (series branch for lambda h < 0.1, exponential beyond; here lambda h =
+    0 ... 7.8) equals it to 1e-13 relative; far from the limit no saturation acts, a tread on
+    the limit driven outward stays there, and one crossing it from inside stops on it."""
+    from rigidring._integrate import tread_relaxation_step
+
+    sigma, h, k, u0, v_s = 0.064, 1e-4, 1e5, 1e-3, -0.3
+    lam = v_roll / sigma
+    if lam == 0.0:
+        exact = u0 - v_s * h
+    else:
+        exact = u0 * math.exp(-lam * h) - v_s / lam * (-math.expm1(-lam * h))
+    got = tread_relaxation_step(u0, v_s, v_roll, 1.0 / sigma, k, 1e9, h)
+    assert got == pytest.approx(exact, rel=1e-13, abs=0.0)
+    # limit F_lim = k u0 (tread at the limit) and an outward drive (du/dt = +1 m/s at the
+    # start, steady state u0 + 1/lambda beyond the limit): it stays on the limit
+    v_out = -(lam * u0 + 1.0)
+    assert tread_relaxation_step(u0, v_out, v_roll, 1.0 / sigma, k, k * u0, h) == u0
+    # crossing the limit from inside stops on it
+    lim = k * 0.5 * (u0 + exact) if exact > u0 else None
+    if lim is not None:
+        assert tread_relaxation_step(u0, v_s, v_roll, 1.0 / sigma, k, lim, h) == pytest.approx(
+            lim / k, rel=1e-15)
