@@ -176,10 +176,11 @@ def evaluate(x, u, p, road, dxdt, y):
         # lifted: tread deflection frozen until contact resumes
         du_x = 0.0
         du_y = 0.0
-    # rolling resistance follows the rolling speed of the wheel (spindle speed / R_e), so that
-    # belt spin oscillations at standstill are not damped by its regularisation
-    m_rr = rolling_resistance_moment(p[P_RRC], fz, p[P_RE], x[VX_A] * p[P_INV_RE],
-                                     p[P_OMEPS])
+    # Rolling resistance opposes the spin of the belt it acts on: collocated, so the moment's
+    # power M_rr * omega_b is never positive. (Signed by the spindle speed instead, its steep
+    # regularisation through v = 0 fed energy into the belt wind-up mode of a standing wheel
+    # with the rim free in x: eigenvalue +44.6 +- 93.2i 1/s.)
+    m_rr = rolling_resistance_moment(p[P_RRC], fz, p[P_RE], x[OM_B], p[P_OMEPS])
 
     if beta == 0.0:
         cb = 1.0

@@ -15,8 +15,9 @@ and +x, so forward rolling has ``omega > 0``):
   relaxation length ``sigma_x = k_k / k_cx``); lateral tread deflection ``u_y`` (residual lateral
   spring ``k_cy`` in series with the soil ``k_l_soil``, stiffness ``k_cy,eff``, and the slip
   damper ``k_f/|V|``, contact relaxation length ``sigma_c = k_f / k_cy,eff``). Both forces
-  saturate at ``mu F_z``. Rolling resistance ``-rrc F_z R_e`` (signed by the wheel's rolling speed
-  ``v_xa / R_e``, smooth through 0) and the brush aligning moment act at the contact.
+  saturate at ``mu F_z``. Rolling resistance ``-rrc F_z R_e`` (signed by the belt's spin ``omega_b``,
+  smooth through 0, so its power is never positive) and the brush aligning moment act at the
+  contact.
 
 The rolling speed ``|V|`` of the relaxation equations is the spindle's forward speed
 ``|v_xa|`` (Pacejka 2012, eq. 7.7). The total lateral relaxation length of the tire on the
@@ -121,7 +122,7 @@ def params_from_symbols(values: Mapping[str, float | None]) -> TireParams:
 
 
 def pack(params: TireParams, *, gravity_m_per_s2: float = 9.81, v_eps_m_per_s: float = 0.1,
-         omega_eps_rad_per_s: float = 0.1) -> np.ndarray:
+         omega_eps_rad_per_s: float = 0.3) -> np.ndarray:
     """Flat SI parameter vector of the compiled kernels (layout in :mod:`rigidring._integrate`).
 
     Derived values: contact stiffness ``k_c`` and damping ``c_c`` (module docstring),
@@ -255,7 +256,9 @@ class RigidRingModel:
         Gravity (default 9.81 m/s^2); 0 for free-vibration checks about the unloaded state.
     v_eps_m_per_s, omega_eps_rad_per_s : float
         Regularisation speeds of the slip ratio output and the rolling-resistance moment
-        (default 0.1 m/s and 0.1 rad/s).
+        (default 0.1 m/s and 0.3 rad/s: the moment is 99.5 % of its rolling value at 1 m/s;
+        near rest it acts as a rotational damper ``rrc F_z R_e / omega_eps`` on the belt,
+        which both fixed-step schemes resolve at dt = 0.1 ms).
     """
 
     states = STATES
@@ -265,7 +268,7 @@ class RigidRingModel:
     def __init__(self, params: TireParams, *, rim="fixed",
                  road: RoadProfile | EffectiveRoad | None = None, envelop: bool = True,
                  gravity_m_per_s2: float = 9.81, v_eps_m_per_s: float = 0.1,
-                 omega_eps_rad_per_s: float = 0.1):
+                 omega_eps_rad_per_s: float = 0.3):
         if not isinstance(params, TireParams):
             raise ModelError(f"params: expected TireParams, got {type(params).__name__}")
         self.params = params
@@ -385,11 +388,18 @@ class RigidRingModel:
         x[K.Z_B] = p[K.P_R] - d
         f_sz = ip.m_b * g - load_N  # sidewall force on the belt
         x[K.Z_A] = x[K.Z_B] + f_sz / p[K.P_KBZ]
+        # The rolling-resistance moment is signed by the belt spin, which the steady slip sets:
+        # a fixed point, contractive because the moment saturates (a few passes suffice).
         omega = V / p[K.P_RE]
-        m_rr = float(K.rolling_resistance_moment(p[K.P_RRC], load_N, p[K.P_RE], omega,
-                                                 p[K.P_OMEPS]))
-        fx = (drive_torque_N_m + m_rr) / p[K.P_RE]
-        fx = max(-p[K.P_MUX] * load_N, min(p[K.P_MUX] * load_N, fx))
+        for _ in range(50):
+            m_rr = float(K.rolling_resistance_moment(p[K.P_RRC], load_N, p[K.P_RE], omega,
+                                                     p[K.P_OMEPS]))
+            fx = (drive_torque_N_m + m_rr) / p[K.P_RE]
+            fx = max(-p[K.P_MUX] * load_N, min(p[K.P_MUX] * load_N, fx))
+            omega_new = (V + abs(V) * fx / p[K.P_KCX] / p[K.P_SIGX]) / p[K.P_RE]
+            if omega_new == omega:
+                break
+            omega = omega_new
         fy = self.params.out_of_plane.k_f * math.tan(psi_rad) * (1.0 if V >= 0 else -1.0)
         fy = max(-p[K.P_MUY] * load_N, min(p[K.P_MUY] * load_N, fy))
         u_x = fx / p[K.P_KCX]

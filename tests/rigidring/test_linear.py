@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from rigidring import linear
+from rigidring._integrate import P_OMEPS
 from rigidring.model import STATES, RigidRingModel, params_from_symbols
 
 # HLFS 220/70B16 at 6 kN, 193 kPa (Sharifi 2020, Tables 6-2..6-20), SI; rigid ground.
@@ -82,15 +83,20 @@ def test_road_height_to_axle_force_static_gain_is_total_stiffness():
 def test_brake_torque_to_wheel_speed_static_gain():
     """Rolling at V with the rim's spin free: in steady state a torque T adds F_x = T/R_e,
     carried by the slip k_k (omega R_e - V)/V, so d omega/dT = V / (k_k R_e^2) at zero
-    frequency. Far above the wind-up mode (~140 Hz) the sidewall decouples the rim, which
-    responds as a free inertia, H -> 1/(j omega I_ay) (within (omega_windup/omega)^2)."""
+    frequency. The rolling-resistance moment -rrc F_z R_e w/sqrt(w^2 + eps^2) on the belt adds
+    its slope rrc F_z R_e eps^2/(w^2 + eps^2)^(3/2) to the resistance, so
+    d omega/dT = 1 / (k_k R_e^2 / V + that slope). Far above the wind-up mode (~140 Hz) the
+    sidewall decouples the rim, which responds as a free inertia, H -> 1/(j omega I_ay)
+    (within (omega_windup/omega)^2)."""
     V = 3.0
     model = RigidRingModel(params_from_symbols(HLFS), rim=("theta",))
     x0, u0 = model.steady_state(6000.0, speed_m_per_s=V)
     sys = linear.linearize(model, x0, u0, inputs=["T_a_N_m"], outputs=["omega_a_rad_per_s"])
     w_hi = 2 * math.pi * 2000.0
     H = linear.frf(sys, "T_a_N_m", "omega_a_rad_per_s", [1e-4, w_hi])
-    gain = V / (HLFS["k_k"] * HLFS["R_e"] ** 2)
+    w, eps = x0[STATES.index("omega_b_rad_per_s")], model.p[P_OMEPS]
+    slope = HLFS["rrc"] * 6000.0 * HLFS["R_e"] * eps**2 / (w**2 + eps**2) ** 1.5
+    gain = 1 / (HLFS["k_k"] * HLFS["R_e"] ** 2 / V + slope)
     assert H[0].real == pytest.approx(gain, rel=1e-5)
     assert H[1] == pytest.approx(1 / (1j * w_hi * HLFS["I_ay"]), rel=2e-2)
 
@@ -116,8 +122,10 @@ def test_lateral_relaxation_eigenvalue_and_step_final_value():
 def test_linear_free_decay_matches_compiled_nonlinear_run():
     """A 0.1 mm belt-vertical and 1e-4 rad wind-up perturbation stays in the linear range
     (contact closed, no saturation): control.initial_response of the linearised model and the
-    compiled RK4 run of the nonlinear model agree to 1e-5 of the amplitude."""
-    model = RigidRingModel(params_from_symbols(HLFS), rim="fixed")
+    compiled RK4 run of the nonlinear model agree to 1e-5 of the amplitude. Rolling
+    resistance is off here: at standstill its regularisation (|omega_b| < eps) is the one
+    deliberately nonlinear element, a damper whose slope falls as the spin grows."""
+    model = RigidRingModel(params_from_symbols({**HLFS, "rrc": 0.0}), rim="fixed")
     x0, u0 = model.steady_state(6000.0)
     sys = linear.linearize(model, x0, u0, outputs=["F_axle_z_N", "T_axle_N_m"])
     dev = {"z_b_m": 1e-4, "theta_b_rad": 1e-4}

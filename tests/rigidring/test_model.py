@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from rigidring import road
+from rigidring._integrate import P_OMEPS
 from rigidring.model import (INPUTS, OUTPUTS, STATES, ModelError, RigidRingModel, pack,
                              params_from_symbols, rhs)
 from rigidring.params import ParameterError
@@ -49,9 +50,10 @@ def test_steady_rolling_is_an_equilibrium(params):
     assert np.all(np.abs(d[STATES.index("u_x_m")]) < 1e-12)
     y = dict(zip(OUTPUTS, model.output(0.0, x, u)))
     assert y["F_z_N"] == pytest.approx(6000.0, rel=1e-12)
-    om = 5.0 / HLFS["R_e"]  # rolling speed; regularised sign om/sqrt(om^2 + 0.1^2)
+    # belt spin; regularised sign om/sqrt(om^2 + eps^2)
+    om, eps = x[STATES.index("omega_b_rad_per_s")], model.p[P_OMEPS]
     assert y["M_rr_N_m"] == pytest.approx(-HLFS["rrc"] * 6000.0 * HLFS["R_e"] * om
-                                          / math.hypot(om, 0.1), rel=1e-12)
+                                          / math.hypot(om, eps), rel=1e-12)
     assert y["F_x_N"] == pytest.approx((T + y["M_rr_N_m"]) / HLFS["R_e"], rel=1e-9)
     assert y["F_y_N"] == pytest.approx(HLFS["k_f"] * math.tan(psi), rel=1e-9)
     # steady state: the transient slip angle is the imposed one, and the brush aligning
