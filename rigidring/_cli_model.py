@@ -78,11 +78,13 @@ def register(sub) -> None:
                    help="simulated time in s (default: cleat 2 m past the cleat at the given "
                    "speed; free decay 0.5 s)")
     s.add_argument("--dt-s", type=float, default=1e-4, metavar="S",
-                   help="RK4 step and output interval in s (default 1e-4)")
+                   help="fixed step and output interval in s (default 1e-4)")
     s.add_argument("--stride", type=int, default=1, metavar="N",
                    help="write every N-th step (default 1)")
-    s.add_argument("--method", choices=("rk4", "solve_ivp"), default="rk4",
-                   help="compiled fixed-step RK4 (default) or scipy solve_ivp DOP853")
+    s.add_argument("--method", choices=("rk4", "verlet", "solve_ivp"), default="rk4",
+                   help="compiled fixed-step RK4 (default, accurate), 'verlet' (compiled "
+                   "real-time scheme: one evaluation per step, second order) or scipy "
+                   "solve_ivp DOP853 (reference)")
     s.add_argument("--out", metavar="FILE.csv", default=None,
                    help="CSV output file (default: no file, summary only)")
     s.set_defaults(handler=_simulate)
