@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from rigidring._jit import njit_parallel, prange
 
-__all__ = ["plate_contact"]
+__all__ = ["plate_contact", "wall_contact"]
 
 
 @njit_parallel
@@ -46,3 +46,28 @@ def plate_contact(n_real, x, v, m, cx, cy, radius, z_bottom, height, v_plate, d0
             f = 0.0
         force_z[i] = f
         dvdt[i, 2] += f / m[i]
+
+
+@njit_parallel
+def wall_contact(n_real, x, v, m, axis, position, side, range_axis, range_lo, range_hi,
+                 v_wall, d0, k, c, dvdt, force):
+    """Penalty contact with a rigid plane ``x[axis] = position`` (m) that keeps the soil on
+    the side ``side`` (+1: soil at larger coordinates, -1: smaller), for the particles whose
+    coordinate along ``range_axis`` lies in [``range_lo``, ``range_hi``) (m). The penetration
+    delta = side (position - x[axis]) + d0 > 0 gives the normal force
+    side (k delta - c (v[axis] - v_wall[axis])), clipped so that the wall only pushes; it is
+    added to ``dvdt`` and written to ``force`` (n,) (N, along ``axis``)."""
+    for i in prange(n_real):
+        force[i] = 0.0
+        s = x[i, range_axis]
+        if s < range_lo or s >= range_hi:
+            continue
+        delta = side * (position - x[i, axis]) + d0
+        if delta <= 0.0:
+            continue
+        f = k * delta - side * c * (v[i, axis] - v_wall[axis])
+        if f < 0.0:
+            f = 0.0
+        f *= side
+        force[i] = f
+        dvdt[i, axis] += f / m[i]

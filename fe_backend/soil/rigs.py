@@ -30,7 +30,7 @@ from .particles import lattice_block
 from .solver import SPHSettings, SPHSolver
 from .tools import CircularPlate
 
-__all__ = ["PressureSinkageRig", "PRESETS"]
+__all__ = ["PressureSinkageRig", "ShearBoxRig", "PRESETS"]
 
 #: particle spacing (m) of the named presets
 PRESETS = {"coarse": 0.04, "quick": 0.025, "fine": 0.0125}
@@ -132,4 +132,91 @@ class PressureSinkageRig:
                           "sinkage_m": "plate bottom below the settled surface",
                           "pressure_Pa": "soil force on the plate / plate area",
                           "force_N": "vertical soil force on the plate"},
+            sph_settings=asdict(solver.settings), soil_card=self.card.as_dict())
+
+
+@dataclass(frozen=True)
+class ShearBoxRig:
+    """Direct shear box test (Sharifi 2020, Sec. 4.2.2): a 400 x 200 x 240 mm box split at
+    mid height; the soil is consolidated under a loaded top plate (normal pressure), then the
+    upper half's end walls move at constant speed and the shear force they exert is recorded.
+
+    Walls: the floor and the side walls y = 0, W are mirror walls (free-slip), the end walls of
+    each half and the top plate are penalty planes (:class:`~fe_backend.soil.tools.PlaneWall`,
+    :class:`~fe_backend.soil.tools.LoadedPlate`), all frictionless, so the shear force is
+    carried by the soil across the split plane only. The record (kind ``shear_box``) has
+    columns ``t`` (s), ``shear_displacement`` (m), ``shear_stress`` (Pa, force / L W),
+    ``normal_stress`` (Pa, plate force / L W); its peak shear stress feeds
+    :func:`identify.soil.mohr_coulomb_fit`.
+
+    Parameters
+    ----------
+    card : SoilCard
+    normal_pressure : float (Pa), default 50e3
+    length, width, height : float (m), default 0.4, 0.2, 0.24
+    shear_speed : float (m/s), default 0.05
+    max_displacement : float (m), default 0.02
+    spacing : float (m), default 0.02
+    consolidation_time : float (s), default 0.05
+    sample_interval : float (s), default 5e-4
+    settings : dict, further SPHSettings fields
+    """
+
+    card: SoilCard
+    normal_pressure: float = 50e3
+    length: float = 0.4
+    width: float = 0.2
+    height: float = 0.24
+    shear_speed: float = 0.05
+    max_displacement: float = 0.02
+    spacing: float = 0.02
+    consolidation_time: float = 0.05
+    sample_interval: float = 5e-4
+    settings: dict = field(default_factory=dict)
+
+    def run(self) -> Record:
+        from .tools import LoadedPlate, PlaneWall
+
+        L, W, H, dp = self.length, self.width, self.height, self.spacing
+        parts = lattice_block((0, 0, 0), (L, W, H), dp, self.card.density)
+        box = Box((-0.5 * L, 0, 0), (1.5 * L, W, 2.0 * H), open_faces=("x-", "x+", "z+"))
+        solver = SPHSolver(self.card, parts, box, SPHSettings(spacing=dp, **self.settings))
+        solver.set_geostatic(surface=H)
+        split = 0.5 * H
+        low = [PlaneWall(0, 0.0, +1, 2, -math.inf, split), PlaneWall(0, L, -1, 2, -math.inf, split)]
+        up = [PlaneWall(0, 0.0, +1, 2, split, math.inf), PlaneWall(0, L, -1, 2, split, math.inf)]
+        area = L * W
+        mass = float(solver.m[: solver.n].sum())
+        omega = math.pi * solver.c0 / (2.0 * H)
+        plate = LoadedPlate(H, self.normal_pressure, area, mass, 2.0 * mass * omega)
+        solver.tools.extend(low + up + [plate])
+        solver.settle(self.consolidation_time)
+        for wall in up:
+            wall.velocity[0] = self.shear_speed
+        every = max(1, int(round(self.sample_interval / solver.dt)))
+        n_chunks = int(math.ceil(self.max_displacement / self.shear_speed / solver.dt / every))
+        t0 = solver.t
+        x0 = up[0].position
+        ts, js, taus, sns = [], [], [], []
+        for _ in range(n_chunks):
+            solver.run(every)
+            ts.append(solver.t - t0)
+            js.append(up[0].position - x0)
+            taus.append(-(up[0].force + up[1].force) / area)
+            sns.append(plate.force / area)
+        rig = {"length_m": L, "width_m": W, "height_m": H, "spacing_m": dp,
+               "shear_speed_m_per_s": self.shear_speed,
+               "normal_pressure_Pa": self.normal_pressure,
+               "consolidation_time_s": self.consolidation_time,
+               "sample_interval_s": self.sample_interval}
+        return Record.from_columns(
+            "shear_box",
+            {"t_s": np.array(ts), "shear_displacement_m": np.array(js),
+             "shear_stress_Pa": np.array(taus), "normal_stress_Pa": np.array(sns)},
+            condition={"normal_pressure_Pa": self.normal_pressure}, rig=rig,
+            source="fe_backend.soil.rigs.ShearBoxRig",
+            descriptions={"t_s": "time from the start of shearing",
+                          "shear_displacement_m": "displacement of the upper half",
+                          "shear_stress_Pa": "shear force of the upper half's walls / L W",
+                          "normal_stress_Pa": "soil force on the top plate / L W"},
             sph_settings=asdict(solver.settings), soil_card=self.card.as_dict())

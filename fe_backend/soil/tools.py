@@ -10,7 +10,7 @@ from rigidring.params import ParameterError
 
 from fe_backend._kernels import sph_rigid as kt
 
-__all__ = ["CircularPlate"]
+__all__ = ["CircularPlate", "PlaneWall", "LoadedPlate"]
 
 
 class CircularPlate:
@@ -66,3 +66,70 @@ class CircularPlate:
 
     def advance(self, dt: float) -> None:
         self.z_bottom += self.velocity * dt
+
+
+def _penalty_defaults(solver, stiffness, damping):
+    dp = solver.settings.spacing
+    if stiffness is None:
+        c = solver.card
+        stiffness = (c.bulk_modulus + 4.0 * c.shear_modulus / 3.0) * dp
+    if damping is None:
+        damping = math.sqrt(stiffness * float(solver.m[: solver.n].mean()))
+    return stiffness, damping
+
+
+class PlaneWall:
+    """A rigid, frictionless plane ``x[axis] = position`` (m) holding the soil on one side
+    (``side`` +1: soil at larger coordinates), acting on particles whose ``range_axis``
+    coordinate is in [range_lo, range_hi) (m), moving at ``velocity`` (3,) m/s. Penalty
+    constants as :class:`CircularPlate`. ``force`` (N) is the soil's force on the wall along
+    ``axis``."""
+
+    def __init__(self, axis: int, position: float, side: int, range_axis: int = 2,
+                 range_lo: float = -math.inf, range_hi: float = math.inf,
+                 velocity=(0.0, 0.0, 0.0), stiffness=None, damping=None):
+        if axis not in (0, 1, 2) or range_axis not in (0, 1, 2) or side not in (-1, 1):
+            raise ParameterError("PlaneWall needs axis and range_axis in {0, 1, 2} and side "
+                                 "in {-1, +1}")
+        self.axis, self.position, self.side = axis, float(position), int(side)
+        self.range_axis, self.range_lo, self.range_hi = range_axis, range_lo, range_hi
+        self.velocity = np.array(velocity, dtype=float)
+        self.stiffness, self.damping = stiffness, damping
+        self.force = 0.0
+        self._f = np.zeros(0)
+
+    def apply(self, solver) -> None:
+        n = solver.n
+        if self._f.shape[0] != n:
+            self._f = np.zeros(n)
+        self.stiffness, self.damping = _penalty_defaults(solver, self.stiffness, self.damping)
+        kt.wall_contact(n, solver.x, solver.v, solver.m, self.axis, self.position, self.side,
+                        self.range_axis, self.range_lo, self.range_hi, self.velocity,
+                        0.5 * solver.settings.spacing, self.stiffness, self.damping,
+                        solver.dvdt, self._f)
+        self.force = -float(self._f.sum())
+
+    def advance(self, dt: float) -> None:
+        self.position += self.velocity[self.axis] * dt
+        shift = self.velocity[self.range_axis] * dt
+        self.range_lo += shift
+        self.range_hi += shift
+
+
+class LoadedPlate(PlaneWall):
+    """A horizontal rigid plate on top of the soil (soil below, ``side`` -1) carrying a fixed
+    normal pressure ``pressure`` (Pa) over ``area`` (m^2): its height follows
+    M a = F_soil - p A - c_p v (mass ``mass`` kg, damping ``damping_plate`` N s/m)."""
+
+    def __init__(self, position: float, pressure: float, area: float, mass: float,
+                 damping_plate: float):
+        super().__init__(2, position, -1)
+        self.pressure, self.area = float(pressure), float(area)
+        self.mass, self.damping_plate = float(mass), float(damping_plate)
+        self.vz = 0.0
+
+    def advance(self, dt: float) -> None:
+        accel = (self.force - self.pressure * self.area - self.damping_plate * self.vz) / self.mass
+        self.vz += dt * accel
+        self.velocity[2] = self.vz
+        self.position += dt * self.vz
