@@ -10,10 +10,11 @@ kernels are in ``fe_backend/_kernels/sph_*.py``.
 from .box import FACES, Box
 from .materials import SoilCard, StudyCard, drucker_prager_constants, load_study_cards
 from .particles import SoilParticles, lattice_block
-from .rigs import PRESETS, PressureSinkageRig
+from .rigs import PRESETS, PressureSinkageRig, ShearBoxRig
 from .solver import SPHSettings, SPHSolver
-from .tools import CircularPlate
+from .tools import CircularPlate, LoadedPlate, PlaneWall
 
 __all__ = ["FACES", "Box", "SoilCard", "StudyCard", "drucker_prager_constants",
            "load_study_cards", "SoilParticles", "lattice_block", "SPHSettings", "SPHSolver",
-           "CircularPlate", "PressureSinkageRig", "PRESETS"]
+           "CircularPlate", "PlaneWall", "LoadedPlate", "PressureSinkageRig", "ShearBoxRig",
+           "PRESETS"]
