@@ -7,14 +7,32 @@ Public names: :class:`SoilCard`, :class:`StudyCard`, :func:`load_study_cards` (m
 kernels are in ``fe_backend/_kernels/sph_*.py``.
 """
 
-from .box import FACES, Box
-from .materials import SoilCard, StudyCard, drucker_prager_constants, load_study_cards
-from .particles import SoilParticles, lattice_block
-from .rigs import PRESETS, PressureSinkageRig, ShearBoxRig
-from .solver import SPHSettings, SPHSolver
-from .tools import CircularPlate, LoadedPlate, PlaneWall
+from __future__ import annotations
 
-__all__ = ["FACES", "Box", "SoilCard", "StudyCard", "drucker_prager_constants",
-           "load_study_cards", "SoilParticles", "lattice_block", "SPHSettings", "SPHSolver",
-           "CircularPlate", "PlaneWall", "LoadedPlate", "PressureSinkageRig", "ShearBoxRig",
-           "PRESETS"]
+import importlib
+
+# Re-exported lazily, so that ``rigidring --help`` (which imports ``fe_backend.soil._cli``)
+# does not load Numba.
+_EXPORTS = {
+    ".box": ("FACES", "Box"),
+    ".materials": ("SoilCard", "StudyCard", "drucker_prager_constants", "load_study_cards"),
+    ".particles": ("SoilParticles", "lattice_block"),
+    ".rigs": ("PRESETS", "PressureSinkageRig", "ShearBoxRig"),
+    ".solver": ("SPHSettings", "SPHSolver"),
+    ".tools": ("CircularPlate", "LoadedPlate", "PlaneWall"),
+}
+_WHERE = {name: mod for mod, names in _EXPORTS.items() for name in names}
+__all__ = sorted(_WHERE)
+
+
+def __getattr__(name: str):
+    mod = _WHERE.get(name)
+    if mod is None:
+        raise AttributeError(f"module 'fe_backend.soil' has no attribute {name!r}")
+    value = getattr(importlib.import_module(mod, __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))
