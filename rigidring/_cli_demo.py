@@ -105,6 +105,12 @@ def _demo(args) -> int:
         _say(args, f"      {cond['load_N']:g} N, {cond['pressure_Pa'] / 1e3:g} kPa: within 1 % "
                    f"of the generating parameters: {', '.join(close)}"
                    + (f"; differ: {far}" if far else ""))
+    if any(abs(v["relative_difference"]) > 0.01 for cond in comparison
+           for s, v in cond["parameters"].items() if s in ("c_bz", "c_vr")):
+        _say(args, "      (one vertical decay measures the modal damping of the belt on its "
+                   "sidewall and residual springs, not how it splits between c_bz and c_vr in "
+                   "series: the study's split rests on an assumed 5 % ratio on the wheel mass; "
+                   "the campaign splits it in proportion to stiffness)")
 
     from rigidring import linear
     from rigidring.model import RigidRingModel
