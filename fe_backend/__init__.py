@@ -9,7 +9,7 @@ Public names are re-exported lazily, so that importing the package does not load
 
 from __future__ import annotations
 
-import importlib
+from rigidring._lazy import lazy_exports
 
 _EXPORTS = {
     "fe_backend.tire": ("hlfs_tire", "TireGeometry", "MeshResolution", "build_tire_mesh",
@@ -22,18 +22,5 @@ _EXPORTS = {
                         "SPHSolver", "Box", "lattice_block", "PressureSinkageRig",
                         "ShearBoxRig"),
 }
-_WHERE = {name: mod for mod, names in _EXPORTS.items() for name in names}
-__all__ = sorted(_WHERE)
 
-
-def __getattr__(name: str):
-    mod = _WHERE.get(name)
-    if mod is None:
-        raise AttributeError(f"module 'fe_backend' has no attribute {name!r}")
-    value = getattr(importlib.import_module(mod), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__, __all__ = lazy_exports(__name__, _EXPORTS)

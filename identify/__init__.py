@@ -11,7 +11,7 @@ as the ``rigidring`` command line does, stays instant.
 
 from __future__ import annotations
 
-import importlib
+from rigidring._lazy import lazy_exports
 
 _EXPORTS = {
     "identify.signals": (
@@ -37,18 +37,5 @@ _EXPORTS = {
     "identify.derive": ("derive_tables", "study_inputs", "to_study_rows", "DerivationWarning"),
     "identify.audit": ("audit_tables", "AuditReport", "Finding", "study_masses", "study_rig"),
 }
-_WHERE = {name: mod for mod, names in _EXPORTS.items() for name in names}
-__all__ = sorted(_WHERE)
 
-
-def __getattr__(name: str):
-    mod = _WHERE.get(name)
-    if mod is None:
-        raise AttributeError(f"module 'identify' has no attribute {name!r}")
-    value = getattr(importlib.import_module(mod), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__, __all__ = lazy_exports(__name__, _EXPORTS)

@@ -8,7 +8,7 @@ as the ``rigidring`` command line does for ``--help``, loads neither NumPy nor N
 
 from __future__ import annotations
 
-import importlib
+from rigidring._lazy import lazy_exports
 
 __version__ = "0.1.0"
 
@@ -24,18 +24,6 @@ _EXPORTS = {
     "rigidring.model": ("RigidRingModel", "rhs", "STATES", "INPUTS", "OUTPUTS"),
     "rigidring.linear": ("linearize", "modes"),
 }
-_WHERE = {name: mod for mod, names in _EXPORTS.items() for name in names}
-__all__ = sorted(_WHERE) + ["__version__"]
 
-
-def __getattr__(name: str):
-    mod = _WHERE.get(name)
-    if mod is None:
-        raise AttributeError(f"module 'rigidring' has no attribute {name!r}")
-    value = getattr(importlib.import_module(mod), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__, __all__ = lazy_exports(__name__, _EXPORTS)
+__all__ = [*__all__, "__version__"]

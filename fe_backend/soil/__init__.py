@@ -9,7 +9,7 @@ kernels are in ``fe_backend/_kernels/sph_*.py``.
 
 from __future__ import annotations
 
-import importlib
+from rigidring._lazy import lazy_exports
 
 # Re-exported lazily, so that ``rigidring --help`` (which imports ``fe_backend.soil._cli``)
 # does not load Numba.
@@ -21,18 +21,5 @@ _EXPORTS = {
     ".solver": ("SPHSettings", "SPHSolver"),
     ".tools": ("CircularPlate", "LoadedPlate", "PlaneWall"),
 }
-_WHERE = {name: mod for mod, names in _EXPORTS.items() for name in names}
-__all__ = sorted(_WHERE)
 
-
-def __getattr__(name: str):
-    mod = _WHERE.get(name)
-    if mod is None:
-        raise AttributeError(f"module 'fe_backend.soil' has no attribute {name!r}")
-    value = getattr(importlib.import_module(mod, __name__), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__, __all__ = lazy_exports(__name__, _EXPORTS)
