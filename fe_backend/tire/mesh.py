@@ -132,8 +132,15 @@ class MeshResolution:
                              "n_section >= 6, n_rubber >= 1, n_lug >= 1)")
 
 
+# Every preset has at least two hexahedron layers through the rubber and the lugs: with one
+# layer, the one-point (hourglass-controlled) hexahedra carry the bending of the tread band and
+# the sidewall only through their hourglass stiffness, and the coarse tire came out 17-26 %
+# stiffer vertically than ``standard`` (k_tot 337 against 268 N/mm at 193 kPa, 6 kN). With two
+# layers ``coarse`` is within 5 % of ``standard`` (examples/fe_convergence.py; the slow test
+# tests/fe_backend/tire/test_fe_convergence.py). The thinner layers halve the stable step
+# (6.3 -> 3.4 us element limit), so ``coarse`` costs about 3.5 times the one-layer mesh.
 PRESETS = {
-    "coarse": MeshResolution(n_theta=84, n_section=20, n_rubber=1, n_lug=1),
+    "coarse": MeshResolution(n_theta=84, n_section=20, n_rubber=2, n_lug=2),
     "standard": MeshResolution(n_theta=168, n_section=32, n_rubber=2, n_lug=2),
     "fine": MeshResolution(n_theta=336, n_section=56, n_rubber=3, n_lug=3),
 }

@@ -106,3 +106,23 @@ def test_hlfs_cards_are_read_in_si_and_assembled():
     A = tire.laminates[6].membrane_stiffness()
     assert A[0, 0] == pytest.approx(A[1, 1]) and abs(A[0, 2]) < 1e-9 * A[0, 0]
     assert 15.0 < tire.tire_mass_kg() < 45.0
+
+
+@pytest.mark.parametrize("preset", ["coarse", "standard", "fine"])
+def test_every_preset_has_two_hexahedron_layers_through_the_rubber(preset):
+    """One-point hexahedra with a single layer through a bent band carry bending only through
+    their hourglass stiffness (the one-layer coarse tire was 17-26 % too stiff against
+    ``standard``); every preset therefore has at least two layers through the rubber and the
+    lugs, i.e. nodes at at least three depths through the tread base (15 mm thick)."""
+    res = PRESETS[preset]
+    assert res.n_rubber >= 2 and res.n_lug >= 2
+    if preset != "coarse":
+        return
+    mesh = build_tire_mesh(TireGeometry.hlfs(), preset)
+    assert int(np.sum(mesh.hex_part != 1)) == res.n_theta * res.n_section * res.n_rubber
+    # crown section at theta = 0 (x ~ 0, z < 0, |y| small): distinct radii through the base
+    near = (np.abs(mesh.X[:, 0]) < 1e-9) & (np.abs(mesh.X[:, 1]) < 0.02) & (mesh.X[:, 2] < 0)
+    r = np.unique(np.round(-mesh.X[near, 2], 6))
+    base = r[r <= 0.420 - 0.030 + 1e-6]
+    assert len(base) >= 3
+    assert np.diff(base).max() <= 0.015 / 2 + 1e-6

@@ -1,0 +1,85 @@
+"""Mesh convergence of the HLFS 220/70B16 FE tire: vertical stiffness per mesh preset.
+
+Runs the virtual vertical-stiffness test (``VerticalStiffnessRig``: inflate, press on rigid
+ground to the load) on each requested mesh preset, identifies ``k_tot`` from each record with
+``identify`` (as for a measured record), and prints one JSON object: per preset the element
+counts, the through-thickness layers, the stable time step, the three stiffness figures
+(``identify``'s linear-range slope, the rig's own fit above 20 % of the load, and the secant
+load / deflection at the load), the wall time, and the trend (each preset's difference from
+the finest preset run, and whether the stiffness falls monotonically with refinement, as a
+displacement-based model's stiffness should). Run:
+
+    NUMBA_NUM_THREADS=2 python examples/fe_convergence.py [pressure_kPa] [load_N] [preset ...]
+
+defaults 193 kPa, 6000 N, ``coarse standard`` (``standard`` takes several minutes on 2 cores,
+``coarse`` a few; ``fine`` far longer).
+
+Issue #4 acceptance: ``coarse`` and ``standard`` differ by less than 10 % in vertical
+stiffness.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+
+ORDER = ("coarse", "standard", "fine")
+
+
+def run_preset(preset: str, pressure_kPa: float = 193.0, load_N: float = 6000.0) -> dict:
+    """Vertical-stiffness test on one mesh preset; stiffnesses in N/m, times in s."""
+    from fe_backend.rigs import VerticalStiffnessRig
+    from fe_backend.tire.model import hlfs_tire
+    from identify.procedures import from_record
+
+    tire = hlfs_tire(preset)
+    summary = tire.mesh.summary()
+    t0 = time.perf_counter()
+    out = VerticalStiffnessRig(pressure_Pa=pressure_kPa * 1e3, load_N=load_N).run(tire)
+    wall = time.perf_counter() - t0
+    ident = from_record(out["record"])
+    run = out["run"]
+    return {"preset": preset, "resolution": summary["resolution"],
+            "nodes": summary["nodes"], "hexahedra": summary["hexahedra"],
+            "membrane_triangles": summary["membrane_triangles"],
+            "dt_s": run["dt_s"], "steps": run["steps"], "wall_s": wall,
+            "threads": run["threads"], "reached_load": run["reached_load"],
+            "k_tot_N_per_m": float(ident.value["k_tot"]),
+            "k_tot_rig_fit_N_per_m": float(out["k_tot_N_per_m"]),
+            "k_tot_secant_N_per_m": float(ident.details["k_tot_secant"]),
+            "max_deflection_m": run["max_deflection_m"],
+            "energy_balance_error_1": max(run["energy_balance_error_inflation_1"],
+                                          run["energy_balance_error_loading_1"])}
+
+
+def trend(results: list[dict]) -> dict:
+    """Relative difference of each preset's stiffness from the finest preset run (1), for
+    the three stiffness figures, and whether each figure falls monotonically with refinement
+    (ordered coarse < standard < fine)."""
+    rs = sorted(results, key=lambda r: ORDER.index(r["preset"]))
+    ref = rs[-1]
+    out = {"reference_preset": ref["preset"]}
+    for key in ("k_tot_N_per_m", "k_tot_rig_fit_N_per_m", "k_tot_secant_N_per_m"):
+        vals = [r[key] for r in rs]
+        out[key] = {"relative_difference_to_reference_1":
+                    {r["preset"]: r[key] / ref[key] - 1.0 for r in rs},
+                    "decreasing_with_refinement": all(a > b for a, b in zip(vals, vals[1:]))}
+    return out
+
+
+def main(pressure_kPa: float = 193.0, load_N: float = 6000.0,
+         presets: tuple[str, ...] = ("coarse", "standard")) -> dict:
+    """Run every preset; return ``{"condition": ..., "by_mesh": {...}, "trend": {...}}``."""
+    for p in presets:
+        if p not in ORDER:
+            raise ValueError(f"unknown mesh preset {p!r}; expected some of {ORDER}")
+    results = [run_preset(p, pressure_kPa, load_N) for p in presets]
+    return {"condition": {"pressure_Pa": pressure_kPa * 1e3, "load_N": load_N},
+            "by_mesh": {r["preset"]: r for r in results}, "trend": trend(results)}
+
+
+if __name__ == "__main__":
+    nums = [float(a) for a in sys.argv[1:3]]
+    names = tuple(sys.argv[3:]) or ("coarse", "standard")
+    print(json.dumps(main(*nums, presets=names), indent=1))
