@@ -451,6 +451,7 @@ def _finish(campaign: Campaign, store: Store, tasks: list[TaskRef], log) -> dict
     rec_dir = out / "records"
     rec_dir.mkdir(exist_ok=True)
     inputs: dict = {}
+    reported: dict = {}
     masses_at: dict = {}
     ident = []
     for t in tasks:
@@ -472,6 +473,12 @@ def _finish(campaign: Campaign, store: Store, tasks: list[TaskRef], log) -> dict
             if values.get(sym, {}).get("value") is None:
                 raise CampaignError(f"{t.label}: identification gave no finite {sym!r} (has "
                                     f"{sorted(values)}); fix the preset's outputs")
+            if target.startswith(REPORT_PREFIX):
+                # identified, reported in tables/identified.*, not a derive_tables input
+                unit = values[sym].get("unit") or "1"
+                reported.setdefault(cond, {})[f"{target[len(REPORT_PREFIX):]}_{unit}"] = \
+                    float(values[sym]["value"])
+                continue
             vals[target] = float(values[sym]["value"])
         ident.append({"kind": t.kind, "load_N": t.load_N, "pressure_Pa": t.pressure_Pa,
                       "key": t.key, "record": f"records/{stem}.csv", "result": idr["result"]})
@@ -496,11 +503,41 @@ def _finish(campaign: Campaign, store: Store, tasks: list[TaskRef], log) -> dict
         table.write_csv(tab_dir / f"{name}.csv")
         table.write_json(tab_dir / f"{name}.json")
         written[name] = [str(tab_dir / f"{name}.csv"), str(tab_dir / f"{name}.json")]
+    if reported:
+        rows = [{"load_N": c[0], "pressure_Pa": c[1], **v} for c, v in sorted(reported.items())]
+        written["identified"] = _write_reported(tab_dir, rows)
     log.info("tables written: %s", ", ".join(written))
     tirs, comparison = _tir_files(campaign, ip, oop, log)
     _write_json(out / "comparison.json", comparison)
     return {"tables": written, "tir": tirs, "identification": str(out / "identification.json"),
             "records": str(rec_dir), "comparison": str(out / "comparison.json")}
+
+
+#: prefix of a preset ``outputs`` target that is reported, not derived (see _finish)
+REPORT_PREFIX = "report:"
+
+
+def _write_reported(tab_dir: Path, rows: list) -> list:
+    """``identified.csv`` and ``identified.json``: the values a preset maps to
+    ``"report:<symbol>"`` (e.g. a soil's Bekker parameters, or ``k_tot`` when the preset has
+    no vertical-mode test to derive ``k_bz``, ``k_vr`` with), one row per condition, columns
+    ``<symbol>_<SI unit token>``."""
+    import csv
+    import io as _io
+
+    cols = ["load_N", "pressure_Pa"] + sorted({k for r in rows for k in r} -
+                                              {"load_N", "pressure_Pa"})
+    buf = _io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=cols, lineterminator="\n")
+    w.writeheader()
+    for r in rows:
+        w.writerow({k: repr(r[k]) if k in r else "" for k in cols})
+    csv_path, json_path = tab_dir / "identified.csv", tab_dir / "identified.json"
+    tmp = csv_path.with_name(f".{csv_path.name}.{os.getpid()}.tmp")
+    tmp.write_text(buf.getvalue())
+    os.replace(tmp, csv_path)
+    _write_json(json_path, {"columns": cols, "rows": rows})
+    return [str(csv_path), str(json_path)]
 
 
 def _tir_files(campaign: Campaign, ip_rows, oop_rows, log):

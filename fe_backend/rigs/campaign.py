@@ -1,0 +1,94 @@
+"""Campaign task functions running the FE rigs (:mod:`rigidring.campaign.tasks` signature).
+
+Each function takes the task inputs (``tire``, ``condition`` with ``load_N`` and
+``pressure_Pa``, ``rig`` settings with units in their keys) and returns the rig's
+:class:`rigidring.records.Record`, with the task's operating condition in its ``condition``.
+They are named in a preset by dotted name, e.g. ``"fe_backend.rigs.campaign:vertical_stiffness"``.
+
+Mesh keys of ``rig`` (all optional): ``n_theta_1``, ``n_section_1`` (a
+:class:`fe_backend.tire.mesh.MeshResolution`; default the ``"coarse"`` HLFS mesh) and
+``lug_count_1`` (0: a tire without lugs; default the HLFS geometry). Every other key is a field
+of the rig's dataclass with its unit suffix (``inflation_s``, ``press_speed_m_per_s``, ...).
+The kernels run on one thread (``threads=1``): the campaign runs tasks in parallel, and a
+fixed thread count keeps a result independent of the machine.
+"""
+
+from __future__ import annotations
+
+from dataclasses import fields, replace
+from typing import Mapping
+
+__all__ = ["TIRES", "fe_tire", "vertical_stiffness", "rotational_step_release"]
+
+#: campaign tire name -> HLFS-family FE tire builder
+TIRES = ("hlfs",)
+
+_MESH_KEYS = ("n_theta_1", "n_section_1", "lug_count_1")
+
+
+def fe_tire(tire: str, rig: Mapping):
+    """The FE tire ``tire`` with the mesh keys of ``rig`` (see the module docstring)."""
+    from ..tire.mesh import MeshResolution, TireGeometry
+    from ..tire.model import hlfs_tire
+
+    if tire not in TIRES:
+        raise ValueError(f"tire: no FE model of {tire!r}; known: {', '.join(TIRES)}")
+    kw = {}
+    if "n_theta_1" in rig or "n_section_1" in rig:
+        kw["resolution"] = MeshResolution(n_theta=int(rig.get("n_theta_1", 24)),
+                                    n_section=int(rig.get("n_section_1", 8)))
+    if "lug_count_1" in rig:
+        kw["geometry"] = TireGeometry.hlfs(lug_count=int(rig["lug_count_1"]))
+    return hlfs_tire(**kw)
+
+
+def _rig_kwargs(cls, rig: Mapping, kind: str) -> dict:
+    names = {f.name for f in fields(cls)}
+    kw = {}
+    for key, value in rig.items():
+        if key in _MESH_KEYS:
+            continue
+        if key not in names or key in ("threads", "pressure_Pa", "load_N"):
+            raise ValueError(f"rig: {key!r} is not a setting of {kind} ({cls.__name__}); "
+                             f"expected one of {sorted(names - {'threads', 'pressure_Pa', 'load_N'})}"
+                             f" or a mesh key {list(_MESH_KEYS)}")
+        kw[key] = value
+    return kw
+
+
+def _with_condition(record, task: Mapping):
+    c = task["condition"]
+    cond = dict(record.condition)
+    cond.update({"load_N": float(c["load_N"]), "pressure_Pa": float(c["pressure_Pa"])})
+    return replace(record, condition=cond)
+
+
+def vertical_stiffness(task: Mapping):
+    """Ramp-load vertical stiffness on rigid ground (:class:`fe_backend.rigs.VerticalStiffnessRig`)
+    to the task's load at its pressure; record kind ``vertical_stiffness``."""
+    from .vertical import VerticalStiffnessRig
+
+    c, rig = task["condition"], dict(task["rig"])
+    r = VerticalStiffnessRig(pressure_Pa=float(c["pressure_Pa"]), load_N=float(c["load_N"]),
+                             threads=1, **_rig_kwargs(VerticalStiffnessRig, rig,
+                                                      "vertical_stiffness"))
+    out = r.run(fe_tire(task["tire"], rig))
+    if not out["run"]["reached_load"]:
+        raise RuntimeError(f"vertical_stiffness: the ground force did not reach "
+                           f"{c['load_N']:g} N within max_press_s")
+    return _with_condition(out["record"], task)
+
+
+def rotational_step_release(task: Mapping):
+    """In-plane rotational belt step release, rim held, tire in the air
+    (:class:`fe_backend.rigs.BeltStepReleaseRig`, mode ``"rotational"``) at the task's
+    pressure; record kind ``rotational_step_release`` (its rig entries carry the belt inertia
+    ``inertia_kg_m2`` for identification)."""
+    from .belt import BeltStepReleaseRig
+
+    c, rig = task["condition"], dict(task["rig"])
+    kw = _rig_kwargs(BeltStepReleaseRig, rig, "rotational_step_release")
+    kw.pop("mode", None)
+    r = BeltStepReleaseRig(mode="rotational", pressure_Pa=float(c["pressure_Pa"]), threads=1,
+                           **kw)
+    return _with_condition(r.run(fe_tire(task["tire"], rig))["record"], task)
