@@ -31,8 +31,9 @@ def register(sub) -> None:
                    "rigid-ground tests ignore it")
     r.add_argument("--preset", default="rigid-ring-smoke",
                    help="preset name or path to a preset JSON file (default: rigid-ring-smoke, "
-                   "virtual tests simulated with the rigid-ring model itself; 'quick', "
-                   "'standard', 'fine' and 'smoke' arrive with the FE/SPH rigs)")
+                   "virtual tests simulated with the rigid-ring model itself; 'smoke': the FE "
+                   "tire and SPH soil rigs on tiny meshes, about 30 s per condition; 'quick', "
+                   "'standard', 'fine' are not shipped yet)")
     r.add_argument("--loads-kN", "--loads", dest="loads_kN", type=float, nargs="+",
                    metavar="KN", default=None,
                    help="vertical loads in kN (default: the preset's grid, e.g. 3 6 9)")

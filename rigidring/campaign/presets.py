@@ -23,7 +23,10 @@ to :func:`load_preset`). Adding a preset is adding a file. Format ``rigidring-pr
 ``simulate`` and ``identify`` are dotted names (see :mod:`rigidring.campaign.tasks`); ``rig``
 entries carry units in their keys and enter the store key; ``identify_masses`` passes
 ``masses[value]`` to the identifying function as keyword ``key``; ``outputs`` maps the
-identified symbols to the inputs of :func:`identify.derive.derive_tables`.
+identified symbols to the inputs of :func:`identify.derive.derive_tables`, or to
+``"report:<name>"`` for a value that is identified and reported (``tables/identified.csv|json``,
+column ``<name>_<SI unit>``) but not derived, e.g. a soil's Bekker parameters, or ``k_tot``
+in a preset without the vertical-mode test that its derivation needs.
 """
 
 from __future__ import annotations
