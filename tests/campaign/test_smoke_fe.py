@@ -131,3 +131,21 @@ def test_sph_plate_sinkage_on_lete_sand_stays_elastic_bekker_n_one_sneddon_slope
     a = rec.rig["plate_size_m"]
     sneddon = 2 * a * e / ((1 - nu ** 2) * math.pi * a * a)
     assert 0.75 < row["k_eq_bekker_N_per_m_n2"] / sneddon < 1.25
+
+
+@pytest.mark.parametrize("simulate,rig,soil,match", [
+    ("fe_backend.rigs.campaign:vertical_stiffness", {"press_speed_mm_per_s": 400.0}, "rigid",
+     "press_speed_mm_per_s"),
+    ("fe_backend.rigs.campaign:rotational_step_release", {"load_N": 1.0}, "rigid", "load_N"),
+    ("fe_backend.soil.campaign:pressure_sinkage", {"spacing_mm": 50.0}, "lete_sand",
+     "spacing_mm"),
+    ("fe_backend.soil.campaign:pressure_sinkage", {}, "peat", "peat")])
+def test_smoke_task_functions_name_a_bad_rig_key_or_soil(simulate, rig, soil, match):
+    """A rig setting that is not a field of the rig (or has the wrong unit suffix), or a soil
+    without an SPH card, is refused before anything is simulated, naming the key."""
+    from rigidring.campaign.tasks import resolve
+
+    task = {"tire": "hlfs", "soil": soil, "kind": "x", "rig": rig,
+            "condition": {"load_N": LOAD, "pressure_Pa": PRESSURE}}
+    with pytest.raises(ValueError, match=match):
+        resolve(simulate)(task)
