@@ -71,9 +71,10 @@ WC_R, WC_WIDTH, WC_RRC, WC_MU = range(4)
 N_WC = 4
 # ---- kernel table rows (same order as vehicle.tires.KERNEL_SYMBOLS)
 T_KVR, T_CVR, T_KK, T_A, T_KF, T_KM, T_SIGMA, T_MUX, T_MUY = range(9)
-# ---- wheel state ws[w, :]
-S_U, S_V, S_FZ, S_Z = range(4)
-N_WS = 4
+# ---- wheel state ws[w, :] (S_DZ: change of the soil contact depth over the last step, the
+# predictor of the next step's Newton start)
+S_U, S_V, S_FZ, S_Z, S_DZ = range(5)
+N_WS = 5
 # ---- wheel outputs wo[w, :]
 (O_FX, O_FY, O_FZ, O_MZ, O_MRR, O_H, O_KAPPA, O_ALPHA, O_DEFL, O_SINK, O_PX, O_PY, O_PZ,
  O_RE, O_FLIM, O_SPIN, O_VX, O_VY, O_TORQUE, O_LC, O_FMC) = range(21)
@@ -189,8 +190,12 @@ def _soil_load(zw, e, R, xs, wgt, sdep, k_eq, n, k_u, out):
     m = xs.shape[0]
     inv_R = 1.0 / R
     half_inv_R = 0.5 * inv_R
+    j = 0  # k % m without an integer division per sample
     for k in range(sdep.shape[0]):
-        x = xs[k % m]
+        x = xs[j]
+        j += 1
+        if j == m:
+            j = 0
         z = zw - x * x * half_inv_R
         p, dp = soil_pressure(z, sdep[k], k_eq, n, k_u)
         if p > 0.0:
@@ -253,8 +258,12 @@ def soil_contact(grid, tp, cx, cy, e, R, width, hx, hy, qx, qy, z_prev, k_vr, xs
                  res):
     """Contact depth ``z`` (m below the original surface) of a tire whose undeformed circle
     reaches depth ``e``, on Bekker soil with the rut grid: the root of
-    ``k_vr (e - z) = W(z)`` (residual spring in series with the soil), by Newton from the last
-    step's depth, safeguarded by bisection inside the bracket found so far (g(e) >= 0).
+    ``k_vr (e - z) = W(z)`` (residual spring in series with the soil), by Newton from
+    ``z_prev`` (the caller passes the last depth plus the last step's change), safeguarded by
+    bisection inside the bracket found so far (g(e) >= 0). Once a Newton step is below 1 um it
+    is taken without a further evaluation: ``W``, ``H`` move along their derivatives, and the
+    depth error left is of second order in the step (about 1e-11 m where W is smooth; at most
+    the step, 1 um or k_vr * 1 um < 1 N, where a sample crosses the reloading kink).
 
     The soil is sampled along the tread (heading (hx, hy), lateral (qx, qy), horizontal unit
     vectors) over +-1.05 sqrt(2 R e), the rut depth at each sample the mean over ``N_LINES``
@@ -286,9 +295,12 @@ def soil_contact(grid, tp, cx, cy, e, R, width, hx, hy, qx, qy, z_prev, k_vr, xs
         else:
             lo = z
         step = g / (res[1] + k_vr)
-        # 0.1 um in depth: a force residual below k_vr * 1e-7 m (< 0.1 N)
-        if abs(step) < 1e-7:
-            break  # res holds the values at z
+        if abs(step) < 1e-6:
+            # last Newton step taken to first order: res follows its derivatives
+            z -= step
+            res[0] -= res[1] * step
+            res[2] -= res[4] * step
+            break
         zn = z - step
         if zn >= hi or zn <= lo:
             zn = 0.5 * (lo + hi)
@@ -431,8 +443,9 @@ def tire_forces(xpos, xipos, xmat, cvel, subtree_com, xfrc, ctrl, wi, wc, tab_lo
             lxn = math.sqrt(lx * lx + ly * ly)
             qx = lx / lxn
             qy = ly / lxn
-            z = soil_contact(grid, tp, cx, cy, e, R, width, hx, hy, qx, qy, ws[w, S_Z], k_vr,
-                             xs, wgt, sdep, res)
+            z = soil_contact(grid, tp, cx, cy, e, R, width, hx, hy, qx, qy,
+                             ws[w, S_Z] + ws[w, S_DZ], k_vr, xs, wgt, sdep, res)
+            ws[w, S_DZ] = z - ws[w, S_Z]
             Fz = res[0]
             H = res[2]
             lc = res[3]

@@ -39,6 +39,11 @@ class TractorSim:
         kernel (flat ground only; the reference of the speed benchmark).
     x0_m : float (m)
         Initial x of the rear axle.
+    sensors : bool
+        Evaluate the model's sensors (the seat accelerometer ``seat_acc``) every step. Off by
+        default: an accelerometer makes MuJoCo run ``mj_rnePostConstraint`` (body
+        accelerations and interaction forces) each step, about 6 % of the step; turn it on when
+        ``data.sensordata`` is read (:mod:`vehicle.studies.cleat` does).
 
     Attributes
     ----------
@@ -49,7 +54,8 @@ class TractorSim:
     """
 
     def __init__(self, params: TractorParams | None = None, terrain=None, *,
-                 timestep_s: float = 1e-3, plain_contacts: bool = False, x0_m: float = 0.0):
+                 timestep_s: float = 1e-3, plain_contacts: bool = False, x0_m: float = 0.0,
+                 sensors: bool = False):
         self.params = params or TractorParams()
         self.terrain = terrain if terrain is not None else FlatGround()
         self.plain_contacts = bool(plain_contacts)
@@ -60,6 +66,8 @@ class TractorSim:
         self.model = mujoco.MjModel.from_xml_string(self.xml)
         self.data = mujoco.MjData(self.model)
         m = self.model
+        if not sensors:
+            m.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
         front, rear = self.params.tire_sets()
         self.tire_sets = (front, rear)
         if front.loads_N.size != rear.loads_N.size:
@@ -144,6 +152,7 @@ class TractorSim:
         self.ws[:, K.S_U] = 0.0
         self.ws[:, K.S_V] = 0.0
         self.ws[:, K.S_Z] = 0.0
+        self.ws[:, K.S_DZ] = 0.0
         self.ws[:, K.S_FZ] = [(Ff if ax == 0 else Fr) / 2 for _, ax, _ in WHEELS]
         mujoco.mj_forward(m, d)
 

@@ -30,7 +30,7 @@ def test_soil_load_matches_bekker_closed_form():
     R, b, z0 = 0.42, 0.22, 0.06
     k_eq = soil.k_eq(b)
     xs, wgt = _samples(R, z0, b)
-    out = np.empty(4)
+    out = np.empty(5)
     K._soil_load(z0, z0, R, xs, wgt, np.zeros(wgt.size), k_eq, soil.n, soil.k_u, out)
     n = soil.n
     integral = math.sqrt(math.pi) * math.gamma(n + 1) / math.gamma(n + 1.5)
@@ -38,7 +38,7 @@ def test_soil_load_matches_bekker_closed_form():
     assert out[0] == pytest.approx(W, rel=0.02)
     assert abs(out[2]) < 1e-9 * W
     # derivative by the kernel equals a finite difference of W
-    out2 = np.empty(4)
+    out2 = np.empty(5)
     K._soil_load(z0 + 1e-6, z0, R, xs, wgt, np.zeros(wgt.size), k_eq, n, soil.k_u, out2)
     assert out[1] == pytest.approx((out2[0] - out[0]) / 1e-6, rel=1e-3)
 
@@ -52,7 +52,7 @@ def test_compaction_resistance_matches_bekker():
     k_eq = soil.k_eq(b)
     xs, wgt = _samples(R, z0, b)
     sdep = np.where(xs < 0, z0 - xs ** 2 / (2 * R) + 1e-9, 0.0)
-    out = np.empty(4)
+    out = np.empty(5)
     K._soil_load(z0, z0, R, xs, wgt, sdep, k_eq, soil.n, soil.k_u, out)
     Rc = b * k_eq * z0 ** (soil.n + 1) / (soil.n + 1)
     assert out[2] == pytest.approx(Rc, rel=0.03)

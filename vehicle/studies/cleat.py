@@ -68,7 +68,7 @@ def cleat_study(params: TractorParams | None = None, *, speed_m_per_s: float = 1
     road = RoadProfile.with_obstacles([("cleat", cleat_x_m, cleat_height_m, cleat_length_m)],
                                       x_start_m=-3.0,
                                       x_end_m=cleat_x_m + speed_m_per_s * duration_s + 5.0)
-    sim = TractorSim(params, road)
+    sim = TractorSim(params, road, sensors=True)
     m, d = sim.model, sim.data
     # rolling start at the test speed, then settle before the cleat
     sim.place(0.0, speed_m_per_s=speed_m_per_s)
