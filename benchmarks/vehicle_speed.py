@@ -10,6 +10,10 @@ Prints JSON:
   (``mj_step(m, d, nstep)``), same step;
 * per-step times (us) of every variant, including the Python-loop reference.
 
+Every variant runs with MuJoCo's sensors off (the :class:`vehicle.sim.TractorSim` default; the
+seat accelerometer costs about 6 % of a step) and, for the rigid-ring model, with MuJoCo's
+collision pipeline disabled (no geom collides there).
+
 Run: ``NUMBA_NUM_THREADS=1 python benchmarks/vehicle_speed.py [--steps N]``. Timings depend on
 the machine's load; the best of ``--repeat`` runs is reported.
 """
@@ -86,6 +90,8 @@ def main(argv=None) -> dict:
         "steps": n,
         "repeat": args.repeat,
         "numba_threads": 1,
+        "sensors_evaluated": bool(not soil.model.opt.disableflags
+                                  & int(mujoco.mjtDisableBit.mjDSBL_SENSOR)),
         "mujoco": mujoco.__version__,
         "cpu_count": os.cpu_count(),
         "load_average_1min": os.getloadavg()[0],
