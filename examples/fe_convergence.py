@@ -4,8 +4,8 @@ Runs the virtual vertical-stiffness test (``VerticalStiffnessRig``: inflate, pre
 ground to the load) on each requested mesh preset, identifies ``k_tot`` from each record with
 ``identify`` (as for a measured record), and prints one JSON object: per preset the element
 counts, the through-thickness layers, the stable time step, the three stiffness figures
-(``identify``'s linear-range slope, the rig's own fit above 20 % of the load, and the secant
-load / deflection at the load), the wall time, and the trend (each preset's difference from
+(``identify``'s slope over the linear range it selects, with that range; the rig's own
+fit above 20 % of the load; and the secant load / deflection at the load), the wall time, and the trend (each preset's difference from
 the finest preset run, and whether the stiffness falls monotonically with refinement, as a
 displacement-based model's stiffness should). Run:
 
@@ -15,7 +15,10 @@ defaults 193 kPa, 6000 N, ``coarse standard`` (``standard`` takes several minute
 ``coarse`` a few; ``fine`` far longer).
 
 Issue #4 acceptance: ``coarse`` and ``standard`` differ by less than 10 % in vertical
-stiffness.
+stiffness. The convergence check uses the rig's fit (one fixed load window, 20-100 % of the
+load, the same on every mesh) and the secant; ``identify``'s slope is printed too, but it
+picks its own window on each curve (the force-deflection curve is progressive, so the slope
+depends on the window) and is a less steady measure of convergence.
 """
 
 from __future__ import annotations
@@ -46,6 +49,7 @@ def run_preset(preset: str, pressure_kPa: float = 193.0, load_N: float = 6000.0)
             "dt_s": run["dt_s"], "steps": run["steps"], "wall_s": wall,
             "threads": run["threads"], "reached_load": run["reached_load"],
             "k_tot_N_per_m": float(ident.value["k_tot"]),
+            "k_tot_linear_range_m": [float(v) for v in ident.settings["linear_range_m"]],
             "k_tot_rig_fit_N_per_m": float(out["k_tot_N_per_m"]),
             "k_tot_secant_N_per_m": float(ident.details["k_tot_secant"]),
             "max_deflection_m": run["max_deflection_m"],

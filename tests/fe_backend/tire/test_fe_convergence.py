@@ -1,0 +1,45 @@
+"""Mesh convergence of the FE tire's vertical stiffness (issue #4 acceptance; slow)."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+from pathlib import Path
+
+import pytest
+
+EXAMPLE = Path(__file__).resolve().parents[3] / "examples" / "fe_convergence.py"
+
+
+def _load():
+    spec = importlib.util.spec_from_file_location("fe_convergence_example", EXAMPLE)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.mark.slow
+def test_coarse_and_standard_vertical_stiffness_differ_by_less_than_10_percent():
+    """Inflate the HLFS tire to 193 kPa and press it on rigid ground to 6 kN on the
+    ``coarse`` and ``standard`` meshes (examples/fe_convergence.py).
+
+    A converging discretisation changes the stiffness less and less as it is refined; issue
+    #4 asks that the two presets agree within 10 % in vertical stiffness. Asserted on the
+    two measures taken over the same load window on both meshes: the slope of ground force
+    against deflection from 20 % to 100 % of the load (the rig's fit) and the secant
+    load / deflection at 6 kN. (identify's k_tot picks its own linear window on each curve of
+    a progressive force-deflection curve, so it moves with the window as well as the mesh;
+    it is held to a looser 15 %.) Both runs close their energy balance within 2 % and reach
+    the load.
+    (Several minutes on 2 cores: the standard mesh has about 11 700 hexahedra at a 2.5 us
+    step.)"""
+    res = _load().main(193.0, 6000.0, ("coarse", "standard"))
+    print(json.dumps(res))  # the figures, for the record (pytest -s)
+    c, s = res["by_mesh"]["coarse"], res["by_mesh"]["standard"]
+    for r in (c, s):
+        assert r["reached_load"]
+        assert r["energy_balance_error_1"] < 0.02
+    assert c["hexahedra"] < s["hexahedra"]
+    for key in ("k_tot_rig_fit_N_per_m", "k_tot_secant_N_per_m"):
+        assert c[key] == pytest.approx(s[key], rel=0.10), key
+    assert c["k_tot_N_per_m"] == pytest.approx(s["k_tot_N_per_m"], rel=0.15)
