@@ -136,8 +136,10 @@ class MeshResolution:
 # layer, the one-point (hourglass-controlled) hexahedra carry the bending of the tread band and
 # the sidewall only through their hourglass stiffness, and the coarse tire came out 17-26 %
 # stiffer vertically than ``standard`` (k_tot 337 against 268 N/mm at 193 kPa, 6 kN). With two
-# layers ``coarse`` is within 5 % of ``standard`` (examples/fe_convergence.py; the slow test
-# tests/fe_backend/tire/test_fe_convergence.py). The thinner layers halve the stable step
+# layers, ``coarse`` against ``standard`` at 193 kPa, 6 kN: slope over 20-100 % of the load
+# 273.9 against 271.3 N/mm (+1.0 %), secant 241.6 against 233.6 N/mm (+3.4 %); identify's
+# k_tot 267.8 against 243.5 N/mm (+10.0 %, it picks a different linear window on each curve)
+# (examples/fe_convergence.py; the slow test tests/fe_backend/tire/test_fe_convergence.py). The thinner layers halve the stable step
 # (6.3 -> 3.4 us element limit), so ``coarse`` costs about 3.5 times the one-layer mesh.
 PRESETS = {
     "coarse": MeshResolution(n_theta=84, n_section=20, n_rubber=2, n_lug=2),
