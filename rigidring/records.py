@@ -53,6 +53,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ._io import read_json_object
 from .errors import DataFileError
 from .units import UnitError, split_column, unit
 
@@ -333,15 +334,7 @@ def _read_csv(path: Path, allow_unitless: bool):
 
 
 def _read_sidecar(side: Path) -> dict:
-    try:
-        with open(side, encoding="utf-8") as fh:
-            doc = json.load(fh)
-    except json.JSONDecodeError as exc:
-        raise DataFileError(side, f"not valid JSON: {exc.msg}", row=exc.lineno) from None
-    except ValueError as exc:
-        raise DataFileError(side, str(exc)) from None
-    if not isinstance(doc, dict):
-        raise DataFileError(side, "expected a JSON object")
+    doc = read_json_object(side)
     missing = [k for k in _REQUIRED_KEYS if k not in doc]
     if missing:
         raise DataFileError(side, f"missing key(s) {missing}; a sidecar needs "

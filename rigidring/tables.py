@@ -50,8 +50,6 @@ from __future__ import annotations
 import csv
 import json
 import math
-import os
-import tempfile
 import warnings
 from collections.abc import Mapping
 from dataclasses import MISSING, fields as dc_fields
@@ -59,6 +57,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ._io import atomic_write, read_json_object
 from .errors import DataFileError
 from .params import (SYMBOLS, InPlaneParams, OperatingCondition, OutOfPlaneParams,
                      ParameterError, TireParams)
@@ -419,7 +418,7 @@ class ParameterTable:
             w.writerow(header)
             w.writerows(rows)
 
-        _atomic_write(path, emit)
+        atomic_write(path, emit, newline="")
 
     @classmethod
     def read_csv(cls, path, *, name: str | None = None, method: str = "linear"
@@ -528,7 +527,7 @@ class ParameterTable:
     def write_json(self, path) -> None:
         """Write the JSON form atomically (floats as ``repr``, so a round trip is exact)."""
         text = json.dumps(self.to_json_dict(), indent=1, allow_nan=False)
-        _atomic_write(path, lambda fh: fh.write(text + "\n"))
+        atomic_write(path, lambda fh: fh.write(text + "\n"), newline="")
 
     @classmethod
     def read_json(cls, path) -> "ParameterTable":
@@ -542,15 +541,7 @@ class ParameterTable:
             has no rows: ``row`` is the index along the load axis where known.
         """
         path = Path(path)
-        try:
-            with open(path, encoding="utf-8") as fh:
-                doc = json.load(fh)
-        except json.JSONDecodeError as exc:
-            raise DataFileError(path, f"not valid JSON: {exc}", row=exc.lineno) from None
-        except ValueError as exc:
-            raise DataFileError(path, str(exc)) from None
-        if not isinstance(doc, dict):
-            raise DataFileError(path, "expected a JSON object")
+        doc = read_json_object(path)
         if doc.get("format") != TABLE_FORMAT:
             raise DataFileError(path, f"expected format {TABLE_FORMAT!r}, got "
                                 f"{doc.get('format')!r}", column="format")
@@ -742,19 +733,3 @@ def _json_unit(path, key, token, need):
         raise DataFileError(path, f"unit {token!r} ({u.si}) has the wrong dimension; expected "
                             f"a unit of {need}", column=key)
     return u
-
-
-def _atomic_write(path, emit) -> None:
-    """Write through a temporary file in the same folder, then rename (nothing on failure)."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", newline="", encoding="utf-8") as fh:
-            emit(fh)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise

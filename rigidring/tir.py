@@ -67,11 +67,10 @@ Pacejka, H.B. (2012). Tire and Vehicle Dynamics, 3rd ed., Ch. 9 (rigid-ring mode
 from __future__ import annotations
 
 import math
-import os
-import tempfile
 from dataclasses import MISSING, dataclass, field, fields
 from pathlib import Path
 
+from ._io import atomic_write
 from .errors import DataFileError
 from .params import SYMBOLS, InPlaneParams, OperatingCondition, OutOfPlaneParams, \
     ParameterError, TireParams
@@ -277,16 +276,7 @@ def write_tir(path, p: TireParams, **kwargs) -> Path:
     """
     path = Path(path)
     text = tir_text(p, **kwargs)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path
+    return atomic_write(path, lambda fh: fh.write(text), newline="\n")
 
 
 # ------------------------------------------------------------------------- reading

@@ -42,13 +42,12 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
 
+from ._io import atomic_write
 from .errors import DataFileError
 from .records import Record, RecordError
 from .units import UnitError, unit
@@ -171,16 +170,8 @@ def write_tdx(path, record: Record, *, measid: str | None = None,
     lines.extend(" ".join(repr(float(v)) for v in row) for row in data)
     lines.append("**END")
     text = "\n".join(lines) + "\n"
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="ascii", errors="replace", newline="\n") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path
+    return atomic_write(path, lambda fh: fh.write(text), encoding="ascii", errors="replace",
+                        newline="\n")
 
 
 def _split_channel(path, no: int, line: str):
