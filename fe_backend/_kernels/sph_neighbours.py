@@ -70,39 +70,10 @@ def sort_by_cell(cid, n_cells):
 
 
 @njit_serial
-def _count_row(i, x, cid, order, cell_start, ncell, r2):
-    c = cid[i]
-    cx = c % ncell[0]
-    cy = (c // ncell[0]) % ncell[1]
-    cz = c // (ncell[0] * ncell[1])
-    k = 0
-    for dz in range(-1, 2):
-        z = cz + dz
-        if z < 0 or z >= ncell[2]:
-            continue
-        for dy in range(-1, 2):
-            y = cy + dy
-            if y < 0 or y >= ncell[1]:
-                continue
-            for dx in range(-1, 2):
-                xx = cx + dx
-                if xx < 0 or xx >= ncell[0]:
-                    continue
-                cc = (z * ncell[1] + y) * ncell[0] + xx
-                for p in range(cell_start[cc], cell_start[cc + 1]):
-                    j = order[p]
-                    if j == i:
-                        continue
-                    d0 = x[i, 0] - x[j, 0]
-                    d1 = x[i, 1] - x[j, 1]
-                    d2 = x[i, 2] - x[j, 2]
-                    if d0 * d0 + d1 * d1 + d2 * d2 < r2:
-                        k += 1
-    return k
-
-
-@njit_serial
-def _fill_row(i, x, cid, order, cell_start, ncell, r2, nbr, at):
+def _scan_row(i, x, cid, order, cell_start, ncell, r2, nbr, at, store):
+    """Visit the particles within ``sqrt(r2)`` of particle ``i`` in its 27 surrounding cells;
+    count them, and with ``store`` also write their indices to ``nbr[at:]``. One routine for
+    both passes of the list build, so the count and the fill cannot disagree."""
     c = cid[i]
     cx = c % ncell[0]
     cy = (c // ncell[0]) % ncell[1]
@@ -129,8 +100,10 @@ def _fill_row(i, x, cid, order, cell_start, ncell, r2, nbr, at):
                     d1 = x[i, 1] - x[j, 1]
                     d2 = x[i, 2] - x[j, 2]
                     if d0 * d0 + d1 * d1 + d2 * d2 < r2:
-                        nbr[k] = j
+                        if store:
+                            nbr[k] = j
                         k += 1
+    return k - at
 
 
 @njit_parallel
@@ -142,14 +115,15 @@ def build_neighbour_list(x, n_dest, lo, cell, ncell, r_search):
     order, cell_start = sort_by_cell(cid, ncell[0] * ncell[1] * ncell[2])
     r2 = r_search * r_search
     count = np.empty(n_dest, dtype=np.int64)
+    none = np.empty(0, dtype=np.int32)
     for i in prange(n_dest):
-        count[i] = _count_row(i, x, cid, order, cell_start, ncell, r2)
+        count[i] = _scan_row(i, x, cid, order, cell_start, ncell, r2, none, 0, False)
     start = np.zeros(n_dest + 1, dtype=np.int64)
     for i in range(n_dest):
         start[i + 1] = start[i] + count[i]
     nbr = np.empty(start[n_dest], dtype=np.int32)
     for i in prange(n_dest):
-        _fill_row(i, x, cid, order, cell_start, ncell, r2, nbr, start[i])
+        _scan_row(i, x, cid, order, cell_start, ncell, r2, nbr, start[i], True)
     return start, nbr
 
 
