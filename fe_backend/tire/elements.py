@@ -32,6 +32,12 @@ def node_slot_map(conn: np.ndarray, n_nodes: int) -> tuple[np.ndarray, np.ndarra
     return ptr, order
 
 
+def _spread(conn: np.ndarray, element_mass: np.ndarray, n_nodes: int) -> np.ndarray:
+    """Row-sum lumping: each element's mass (kg) shared equally by its nodes."""
+    k = conn.shape[1]
+    return np.bincount(conn.ravel(), weights=np.repeat(element_mass / k, k), minlength=n_nodes)
+
+
 def _check_conn(conn, n_nodes: int, k: int, what: str) -> np.ndarray:
     conn = np.ascontiguousarray(conn, dtype=np.int64)
     if conn.ndim != 2 or conn.shape[1] != k:
@@ -141,12 +147,10 @@ class HexSet:
 
     def lumped_mass(self, n_nodes: int) -> np.ndarray:
         """Row-sum lumped nodal mass (kg): ``rho V0 / 8`` per node (scaled density)."""
-        me = self.rho[self.mat] * self.density_scale * self.vol0 / 8.0
-        return np.bincount(self.conn.ravel(), weights=np.repeat(me, 8), minlength=n_nodes)
+        return _spread(self.conn, self.rho[self.mat] * self.density_scale * self.vol0, n_nodes)
 
     def physical_mass(self, n_nodes: int) -> np.ndarray:
-        me = self.rho[self.mat] * self.vol0 / 8.0
-        return np.bincount(self.conn.ravel(), weights=np.repeat(me, 8), minlength=n_nodes)
+        return _spread(self.conn, self.rho[self.mat] * self.vol0, n_nodes)
 
     def cauchy_stress(self, x: np.ndarray) -> np.ndarray:
         """Cauchy stress (n_hex, 3, 3) (Pa) at the element centres, ``F S F^T / J``."""
@@ -237,12 +241,11 @@ class MembraneSet:
         return 2.0 / (c * np.sqrt(3.0 * np.sum(self.b**2, axis=(1, 2))))
 
     def lumped_mass(self, n_nodes: int) -> np.ndarray:
-        me = self.areal_density[self.mat] * self.density_scale * self.area0 / 3.0
-        return np.bincount(self.conn.ravel(), weights=np.repeat(me, 3), minlength=n_nodes)
+        return _spread(self.conn, self.areal_density[self.mat] * self.density_scale * self.area0,
+                       n_nodes)
 
     def physical_mass(self, n_nodes: int) -> np.ndarray:
-        me = self.areal_density[self.mat] * self.area0 / 3.0
-        return np.bincount(self.conn.ravel(), weights=np.repeat(me, 3), minlength=n_nodes)
+        return _spread(self.conn, self.areal_density[self.mat] * self.area0, n_nodes)
 
 
 class PressureSet:
