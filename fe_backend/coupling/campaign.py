@@ -21,7 +21,8 @@ from dataclasses import fields, replace
 from typing import Mapping
 
 __all__ = ["soil_vertical_stiffness", "rolling_resistance", "soil_stress_at_depth",
-           "lateral_step_release_soil", "slip_sweep", "cornering_sweep", "prepare"]
+           "lateral_step_release_soil", "slip_sweep", "cornering_sweep", "prepare",
+           "stick_lateral_force", "STICK_FRACTION"]
 
 _BED_KEYS = {"bed_length_m": "length_m", "bed_width_m": "width_m", "bed_depth_m": "depth_m",
              "bed_spacing_m": "spacing_m", "bed_settle_s": "settle_s"}
@@ -144,14 +145,39 @@ def soil_stress_at_depth(task: Mapping):
     return replace(rec, condition={**rec.condition, "pressure_Pa": float(c["pressure_Pa"])})
 
 
+#: largest lateral load of the lateral step release, as a fraction of the Coulomb friction
+#: limit ``tan(friction angle) F_z`` of the rigid-ground comparison: a stiffness is measured
+#: where the contact patch sticks; at 3 kN the study's 1.5 kN is 85 % of the limit on
+#: clayey loam's 30.5 deg, the patch slides and the rigid-ground hold is never reached
+STICK_FRACTION = 0.5
+
+
+def stick_lateral_force(lateral_force_N: float, load_N: float,
+                        friction_angle_deg: float) -> float:
+    """Lateral load (N) of a stiffness test at vertical load ``load_N`` (N): the rig's
+    ``lateral_force_N`` (N), or :data:`STICK_FRACTION` of the friction limit
+    ``tan(friction_angle_deg) load_N`` where that is smaller."""
+    import math
+
+    limit = math.tan(math.radians(friction_angle_deg)) * load_N
+    return float(min(lateral_force_N, STICK_FRACTION * limit))
+
+
 def lateral_step_release_soil(task: Mapping):
     """Lateral spindle load on soil and release at the task's load
     (:class:`fe_backend.coupling.LateralOnSoilRig`), after the same procedure on rigid ground
     (:func:`fe_backend.coupling.lateral.rigid_ground_lateral`, same tire and friction), whose
-    k_l the record carries for Eq. 6-44; record kind ``lateral_step_release_soil``."""
+    k_l the record carries for Eq. 6-44; record kind ``lateral_step_release_soil``. Unless
+    the task's ``rig`` gives ``lateral_force_N``, the load is the rig's 1.5 kN capped at
+    :data:`STICK_FRACTION` of the friction limit (:func:`stick_lateral_force`; 884 N at 3 kN
+    on clayey loam), the same on soil and on rigid ground, and the record's rig settings
+    carry the value used."""
     from .lateral import rigid_ground_lateral
 
     r, tire, c = _lateral(task)
+    if "lateral_force_N" not in task["rig"]:
+        r = replace(r, lateral_force_N=stick_lateral_force(r.lateral_force_N, r.load_N,
+                                                           r.friction_angle_deg))
     k_rigid = float(rigid_ground_lateral(tire, r)["k_l_N_per_m"])
     if not k_rigid > 0.0:
         raise RuntimeError(f"lateral_step_release_soil: the rigid-ground comparison did not "

@@ -102,3 +102,19 @@ def test_lateral_on_soil_task_carries_the_rigid_ground_stiffness(tmp_path, monke
     assert rec.rig["k_l_N_per_m"] > 0
     res = from_record(rec)
     assert res.value["k_l_tot_soil"] > 0
+
+
+def test_lateral_load_stays_where_the_patch_sticks():
+    """Coulomb friction holds at most tan(phi) F_z sideways: at 3 kN on clayey loam
+    (30.51 deg) that is 1768 N, and the study's 1.5 kN would be 85 % of it (the rigid-ground
+    patch slides, the hold is never reached). The campaign's lateral load is the study's
+    1.5 kN where it is at most half the limit (6 and 9 kN) and half the limit below."""
+    import math
+
+    for load in (3000.0, 6000.0, 9000.0):
+        f = campaign.stick_lateral_force(1500.0, load, 30.51)
+        limit = math.tan(math.radians(30.51)) * load
+        assert f <= campaign.STICK_FRACTION * limit + 1e-9
+        assert f == pytest.approx(min(1500.0, 0.5 * limit), rel=1e-12)
+    assert campaign.stick_lateral_force(1500.0, 3000.0, 30.51) == pytest.approx(883.92, abs=0.01)
+    assert campaign.stick_lateral_force(1500.0, 6000.0, 30.51) == 1500.0
