@@ -41,7 +41,7 @@ one-point element, and the hexahedron kernel's cost per element, selective over 
 
     NUMBA_NUM_THREADS=2 python benchmarks/fe_tire_speed.py [--steps 300] [--vertical]
         [--rigid-set | --rigid-set-only] [--rules | --rules-only] [--meshes coarse standard]
-        [--profile] [--integration lugs] [--baseline TREE [--rounds 3]]
+        [--profile] [--integration lugs] [--baseline TREE [--rounds 3] [--baseline-only]]
         [--omp-wait-policy passive|active]
 """
 
@@ -428,6 +428,8 @@ def main() -> None:
                     help="also compare the step cost with the package tree TREE (a "
                          "directory holding fe_backend, rigidring, identify of another "
                          "revision), alternating child runs in one run")
+    ap.add_argument("--baseline-only", action="store_true",
+                    help="only the --baseline comparison (no per-mesh figures)")
     ap.add_argument("--rounds", type=int, default=3,
                     help="alternations of --baseline (default 3)")
     ap.add_argument("--step-cost-child", metavar="MESH", default=None,
@@ -451,6 +453,14 @@ def main() -> None:
         print(json.dumps({"rules": rule_costs(args.steps, min(2, max_threads)),
                           "omp_wait_policy": os.environ.get("OMP_WAIT_POLICY"),
                           "load_average_1min": [load0, os.getloadavg()[0]]}, indent=2))
+        return
+    if args.baseline_only:
+        if not args.baseline:
+            raise SystemExit("--baseline-only needs --baseline TREE")
+        print(json.dumps({"baseline_comparison": compare_with_baseline(
+            args.baseline, args.meshes[0], args.integration, args.steps, args.rounds),
+            "omp_wait_policy": os.environ.get("OMP_WAIT_POLICY"),
+            "load_average_1min": [load0, os.getloadavg()[0]]}, indent=2))
         return
     if args.rigid_set_only:
         rs = rigid_surface_set(lambda: hlfs_tire("coarse"))

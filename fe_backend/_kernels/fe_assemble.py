@@ -16,7 +16,39 @@ from __future__ import annotations
 
 import numpy as np
 
+from rigidring._jit import njit_inline
+
 from .._jit import njit_parallel, njit_serial, prange
+
+
+@njit_inline
+def csr_sum(ptr, rows, n):
+    """``sum_{j = ptr[n]}^{ptr[n+1]-1} rows[j]`` (3 floats) in row order: the sum of node
+    ``n``'s slots when they are the contiguous rows ``ptr[n]:ptr[n+1]`` of ``rows``
+    (n_rows, 3) (the fused step's node-ordered slot layout)."""
+    s0 = 0.0
+    s1 = 0.0
+    s2 = 0.0
+    for j in range(ptr[n], ptr[n + 1]):
+        s0 += rows[j, 0]
+        s1 += rows[j, 1]
+        s2 += rows[j, 2]
+    return s0, s1, s2
+
+
+@njit_inline
+def csr_sum_indirect(ptr, slot, rows, n):
+    """``sum_{j = ptr[n]}^{ptr[n+1]-1} rows[slot[j]]`` (3 floats) in map order: the sum of
+    node ``n``'s slots through the node-to-slot map ``ptr``, ``slot`` (CSR)."""
+    s0 = 0.0
+    s1 = 0.0
+    s2 = 0.0
+    for j in range(ptr[n], ptr[n + 1]):
+        s = slot[j]
+        s0 += rows[s, 0]
+        s1 += rows[s, 1]
+        s2 += rows[s, 2]
+    return s0, s1, s2
 
 
 @njit_parallel
@@ -34,14 +66,7 @@ def gather_forces(fe_flat, ptr, slot, sign, f):
     f : (n_nodes, 3) float64, N (in/out)
     """
     for n in prange(ptr.shape[0] - 1):
-        s0 = 0.0
-        s1 = 0.0
-        s2 = 0.0
-        for k in range(ptr[n], ptr[n + 1]):
-            s = slot[k]
-            s0 += fe_flat[s, 0]
-            s1 += fe_flat[s, 1]
-            s2 += fe_flat[s, 2]
+        s0, s1, s2 = csr_sum_indirect(ptr, slot, fe_flat, n)
         f[n, 0] += sign * s0
         f[n, 1] += sign * s1
         f[n, 2] += sign * s2

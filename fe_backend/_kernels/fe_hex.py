@@ -375,21 +375,13 @@ def _mooney_rivlin_scalar(f00, f01, f02, f10, f11, f12, f20, f21, f22, C10, C01,
 
 
 @njit_inline
-def hex_element(e, x, conn, B, vol0, hX, mat, C10, C01, K, kappa_hg, fe, dest, energy, jac):
-    """Internal nodal forces (N) of hexahedron ``e`` into rows ``dest[e, a]`` of ``fe``
-    (n_rows, 3), its energy ``energy[e]`` (J) and volume ratio ``jac[e]`` (other arguments
-    as :func:`hex_forces`). ``dest[e, a] = 8 e + a`` gives the per-element layout; the fused
-    step writes each force where the node's gather reads it (rows in node order).
-
-    The hourglass modes use ``gamma_alpha,a = (h_alpha,a - (h_alpha . X) . B_a) / 8``
-    without forming ``gamma``: with ``g_alpha = sum_a h_alpha,a x_a`` (sums and differences:
-    ``h = +-1``) and ``hX_alpha = sum_a h_alpha,a X_a`` (reference),
-    ``q_alpha = sum_a x_a gamma_alpha,a = (g_alpha - F hX_alpha) / 8``, and the hourglass
-    force ``kappa sum_alpha q_alpha gamma_alpha,a = sum_alpha h_alpha,a r_alpha - R B_a``
-    with ``r_alpha = kappa q_alpha / 8`` and ``R = sum_alpha r_alpha (x) hX_alpha``, so a
-    node's whole force is ``(V0 P - R) B_a + sum_alpha h_alpha,a r_alpha``. One pass over the
-    nodes gathers their coordinates once; a second writes each node's force once.
-    """
+def hex_gather(e, x, conn, B):
+    """The node sums of hexahedron ``e`` that its one-point forces need, in one pass over
+    its nodes (each coordinate read once): ``F = sum_a x_a (x) B_a`` (rows ``f00 .. f22``)
+    and the hourglass sums ``g_alpha = sum_a h_alpha,a x_a`` (m; ``g00 .. g32``, alpha
+    first). Returns the 21 sums, ``F`` row by row then ``g_alpha`` mode by mode; shared by
+    :func:`hex_element` and :func:`hex_one_point_lanes` (same order of operations: the
+    batched and the scalar element agree to the last bit)."""
     f00 = 0.0
     f01 = 0.0
     f02 = 0.0
@@ -411,7 +403,6 @@ def hex_element(e, x, conn, B, vol0, hX, mat, C10, C01, K, kappa_hg, fe, dest, e
     g30 = 0.0
     g31 = 0.0
     g32 = 0.0
-    k = kappa_hg[e]
     for a in range(8):
         n = conn[e, a]
         x0 = x[n, 0]
@@ -445,6 +436,29 @@ def hex_element(e, x, conn, B, vol0, hX, mat, C10, C01, K, kappa_hg, fe, dest, e
         g30 += h3 * x0
         g31 += h3 * x1
         g32 += h3 * x2
+    return (f00, f01, f02, f10, f11, f12, f20, f21, f22,
+            g00, g01, g02, g10, g11, g12, g20, g21, g22, g30, g31, g32)
+
+
+@njit_inline
+def hex_element(e, x, conn, B, vol0, hX, mat, C10, C01, K, kappa_hg, fe, dest, energy, jac):
+    """Internal nodal forces (N) of hexahedron ``e`` into rows ``dest[e, a]`` of ``fe``
+    (n_rows, 3), its energy ``energy[e]`` (J) and volume ratio ``jac[e]`` (other arguments
+    as :func:`hex_forces`). ``dest[e, a] = 8 e + a`` gives the per-element layout; the fused
+    step writes each force where the node's gather reads it (rows in node order).
+
+    The hourglass modes use ``gamma_alpha,a = (h_alpha,a - (h_alpha . X) . B_a) / 8``
+    without forming ``gamma``: with ``g_alpha = sum_a h_alpha,a x_a`` (sums and differences:
+    ``h = +-1``) and ``hX_alpha = sum_a h_alpha,a X_a`` (reference),
+    ``q_alpha = sum_a x_a gamma_alpha,a = (g_alpha - F hX_alpha) / 8``, and the hourglass
+    force ``kappa sum_alpha q_alpha gamma_alpha,a = sum_alpha h_alpha,a r_alpha - R B_a``
+    with ``r_alpha = kappa q_alpha / 8`` and ``R = sum_alpha r_alpha (x) hX_alpha``, so a
+    node's whole force is ``(V0 P - R) B_a + sum_alpha h_alpha,a r_alpha``. One pass over the
+    nodes gathers their coordinates once; a second writes each node's force once.
+    """
+    (f00, f01, f02, f10, f11, f12, f20, f21, f22,
+     g00, g01, g02, g10, g11, g12, g20, g21, g22, g30, g31, g32) = hex_gather(e, x, conn, B)
+    k = kappa_hg[e]
     m = mat[e]
     S00, S11, S22, S01, S02, S12, W, J = _mooney_rivlin_scalar(
         f00, f01, f02, f10, f11, f12, f20, f21, f22, C10[m], C01[m], K[m])
@@ -722,9 +736,8 @@ def hex_one_point_lanes(ids, i0, nl, x, conn, B, vol0, hX, mat, C10, C01, K, kap
     that the row offsets are compile-time constants and the compiler proves the rows
     disjoint):
 
-    1. gather (scalar, per element): ``F = sum_a x_a (x) B_a``, the hourglass sums
-       ``g_alpha = sum_a h_alpha,a x_a``, the material constants, ``V0``, ``kappa`` and
-       ``hX``;
+    1. gather (scalar, per element): ``F`` and the hourglass sums ``g_alpha`` by
+       :func:`hex_gather`, the material constants, ``V0``, ``kappa`` and ``hX``;
     2. constitutive update (SIMD over the lanes: no call, no branch): ``J``, ``J^-1/3``
        (:func:`inv_cbrt_newton`; a scalar fix-up sends a ``J`` outside
        :data:`INV_CBRT_RANGE` to ``cbrt``), the Mooney-Rivlin stress, ``V0 P`` less the
@@ -739,60 +752,9 @@ def hex_one_point_lanes(ids, i0, nl, x, conn, B, vol0, hX, mat, C10, C01, K, kap
     for l in range(LANES):
         if l < nl:
             e = ids[i0 + l]
-            f00 = 0.0
-            f01 = 0.0
-            f02 = 0.0
-            f10 = 0.0
-            f11 = 0.0
-            f12 = 0.0
-            f20 = 0.0
-            f21 = 0.0
-            f22 = 0.0
-            g00 = 0.0
-            g01 = 0.0
-            g02 = 0.0
-            g10 = 0.0
-            g11 = 0.0
-            g12 = 0.0
-            g20 = 0.0
-            g21 = 0.0
-            g22 = 0.0
-            g30 = 0.0
-            g31 = 0.0
-            g32 = 0.0
-            for a in range(8):
-                n = conn[e, a]
-                x0 = x[n, 0]
-                x1 = x[n, 1]
-                x2 = x[n, 2]
-                b0 = B[e, a, 0]
-                b1 = B[e, a, 1]
-                b2 = B[e, a, 2]
-                f00 += x0 * b0
-                f01 += x0 * b1
-                f02 += x0 * b2
-                f10 += x1 * b0
-                f11 += x1 * b1
-                f12 += x1 * b2
-                f20 += x2 * b0
-                f21 += x2 * b1
-                f22 += x2 * b2
-                h0 = HEX_HOURGLASS[0, a]
-                h1 = HEX_HOURGLASS[1, a]
-                h2 = HEX_HOURGLASS[2, a]
-                h3 = HEX_HOURGLASS[3, a]
-                g00 += h0 * x0
-                g01 += h0 * x1
-                g02 += h0 * x2
-                g10 += h1 * x0
-                g11 += h1 * x1
-                g12 += h1 * x2
-                g20 += h2 * x0
-                g21 += h2 * x1
-                g22 += h2 * x2
-                g30 += h3 * x0
-                g31 += h3 * x1
-                g32 += h3 * x2
+            (f00, f01, f02, f10, f11, f12, f20, f21, f22,
+             g00, g01, g02, g10, g11, g12, g20, g21, g22, g30, g31, g32) = hex_gather(
+                e, x, conn, B)
             sc[0 * LANES + l] = f00
             sc[1 * LANES + l] = f01
             sc[2 * LANES + l] = f02

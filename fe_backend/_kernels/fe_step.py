@@ -30,7 +30,7 @@ from __future__ import annotations
 import numpy as np
 
 from .._jit import njit_parallel, njit_serial, prange
-from .fe_assemble import rigid_body_advance
+from .fe_assemble import csr_sum, csr_sum_indirect, rigid_body_advance
 from .fe_contact import drum_slot, plane_slot
 from .fe_hex import (LANES, LANES_ROWS, SCRATCH_SHAPE, hex_element_selective,
                      hex_one_point_lanes)
@@ -82,20 +82,8 @@ def nodes_range(n0, n1, x, v, f_int, f_ext, f_con, inv_mass, mass, phys_mass, al
     half = 0.0
     kin = 0.0
     for n in range(n0, n1):
-        i0 = 0.0
-        i1 = 0.0
-        i2 = 0.0
-        for j in range(h_ptr[n], h_ptr[n + 1]):
-            i0 += hfe[j, 0]
-            i1 += hfe[j, 1]
-            i2 += hfe[j, 2]
-        s0 = 0.0
-        s1 = 0.0
-        s2 = 0.0
-        for j in range(t_ptr[n], t_ptr[n + 1]):
-            s0 += tfe[j, 0]
-            s1 += tfe[j, 1]
-            s2 += tfe[j, 2]
+        i0, i1, i2 = csr_sum(h_ptr, hfe, n)
+        s0, s1, s2 = csr_sum(t_ptr, tfe, n)
         i0 += s0
         i1 += s1
         i2 += s2
@@ -103,10 +91,7 @@ def nodes_range(n0, n1, x, v, f_int, f_ext, f_con, inv_mass, mass, phys_mass, al
         e1 = 0.0
         e2 = 0.0
         if p != 0.0:
-            for j in range(p_ptr[n], p_ptr[n + 1]):
-                e0 += pfe[j, 0]
-                e1 += pfe[j, 1]
-                e2 += pfe[j, 2]
+            e0, e1, e2 = csr_sum(p_ptr, pfe, n)
         if grav:
             pm = phys_mass[n]
             e0 += pm * g0
@@ -116,14 +101,7 @@ def nodes_range(n0, n1, x, v, f_int, f_ext, f_con, inv_mass, mass, phys_mass, al
             e0 += py_ext[n, 0]
             e1 += py_ext[n, 1]
             e2 += py_ext[n, 2]
-        c0 = 0.0
-        c1 = 0.0
-        c2 = 0.0
-        for j in range(c_ptr[n], c_ptr[n + 1]):
-            sl = c_slot[j]
-            c0 += c_f[sl, 0]
-            c1 += c_f[sl, 1]
-            c2 += c_f[sl, 2]
+        c0, c1, c2 = csr_sum_indirect(c_ptr, c_slot, c_f, n)
         if use_con:
             c0 += py_con[n, 0]
             c1 += py_con[n, 1]
