@@ -14,6 +14,14 @@ displacement-based model's stiffness should). Run:
 defaults 193 kPa, 6000 N, ``coarse standard`` (``standard`` takes several minutes on 2 cores,
 ``coarse`` a few; ``fine`` far longer).
 
+With ``--kcx`` as the first argument it runs the longitudinal tread-stiffness test instead
+(``LongitudinalStiffnessRig``: 193 kPa, 5898 N, 1500 N, rim locked; 10 us mass scaling, no
+release) through :func:`fe_backend.rigs.longitudinal.tangential_compliance_split` and prints,
+per preset, ``k_cx`` and its series shares (sidewall, tread, contact), the held vertical
+force and the contact (nodes, lug nodes, lug blocks, sliding fraction)::
+
+    NUMBA_NUM_THREADS=1 python examples/fe_convergence.py --kcx [preset ...]
+
 Issue #4 acceptance: ``coarse`` and ``standard`` differ by less than 10 % in vertical
 stiffness. The convergence check uses the rig's fit (one fixed load window, 20-100 % of the
 load, the same on every mesh) and the secant; ``identify``'s slope is printed too, but it
@@ -83,7 +91,41 @@ def main(pressure_kPa: float = 193.0, load_N: float = 6000.0,
             "by_mesh": {r["preset"]: r for r in results}, "trend": trend(results)}
 
 
+def run_kcx(preset: str, target_dt_s: float | None = 1e-5, **rig) -> dict:
+    """Longitudinal tread stiffness on one mesh preset with its compliance split (N/m, m,
+    N; see :func:`fe_backend.rigs.longitudinal.tangential_compliance_split`)."""
+    from fe_backend.rigs.longitudinal import LongitudinalStiffnessRig, tangential_compliance_split
+    from fe_backend.tire.model import hlfs_tire
+
+    tire = hlfs_tire(preset)
+    kw = dict(target_dt_s=target_dt_s, release_s=0.0, hold_s=0.015, threads=None)
+    kw.update(rig)
+    t0 = time.perf_counter()
+    out = tangential_compliance_split(LongitudinalStiffnessRig(**kw), tire)
+    out.update(preset=preset, hexahedra=int(len(tire.mesh.hex_conn)),
+               lug_area_meshed_m2=tire.mesh.info["lug_area_meshed_m2"],
+               total_wall_s=time.perf_counter() - t0)
+    return out
+
+
+def main_kcx(presets: tuple[str, ...] = ("coarse", "standard"), **rig) -> dict:
+    """``run_kcx`` on every preset, with each preset's k_cx relative to the finest run."""
+    for p in presets:
+        if p not in ORDER:
+            raise ValueError(f"unknown mesh preset {p!r}; expected some of {ORDER}")
+    rs = sorted((run_kcx(p, **rig) for p in presets), key=lambda r: ORDER.index(r["preset"]))
+    ref = rs[-1]
+    return {"by_mesh": {r["preset"]: r for r in rs},
+            "trend": {"reference_preset": ref["preset"],
+                      "k_cx_relative_difference_to_reference_1":
+                          {r["preset"]: r["k_N_per_m"] / ref["k_N_per_m"] - 1 for r in rs}}}
+
+
 if __name__ == "__main__":
+    if sys.argv[1:2] == ["--kcx"]:
+        print(json.dumps(main_kcx(tuple(sys.argv[2:]) or ("coarse", "standard")), indent=1,
+                         default=float))
+        sys.exit(0)
     nums = [float(a) for a in sys.argv[1:3]]
     names = tuple(sys.argv[3:]) or ("coarse", "standard")
     print(json.dumps(main(*nums, presets=names), indent=1))

@@ -73,6 +73,15 @@ class LongitudinalStiffnessRig:
     threads : int, optional
     baseline_s : float (s), default 0.005
         Rest before the drive over which the ground force's zero is taken.
+    vertical_control : ``"position"`` (default) or ``"load"``
+        ``"load"``: after the press the vertical ground force is brought to ``load_N``
+        within 1 % and held there through the drive and hold by a servo on the rim height
+        (:class:`fe_backend.rigs._ground.LoadServo`, time constant ``load_servo_tau_s``
+        [0.01 s]; settling at most ``settle_load_max_s`` [0.1 s]): the study's dead load.
+        ``"position"``: the rim stays at the height where the press first saw the load
+        (the ground force then drifts with the contact's transient: up to 8 % low on the
+        ``standard`` mesh).
+    load_servo_tau_s, settle_load_max_s : float (s), defaults 0.01, 0.1
     """
 
     pressure_Pa: float = 193e3
@@ -93,6 +102,9 @@ class LongitudinalStiffnessRig:
     output_interval_s: float = 5e-4
     threads: int | None = None
     baseline_s: float = 0.005
+    vertical_control: str = "position"
+    load_servo_tau_s: float = 0.01
+    settle_load_max_s: float = 0.1
 
     AXIS = 0
     KIND = "longitudinal_stiffness"
@@ -106,6 +118,10 @@ class LongitudinalStiffnessRig:
         if not (math.isfinite(self.release_s) and self.release_s >= 0):
             raise ValueError(f"{type(self).__name__}.release_s must be >= 0 (s), "
                              f"got {self.release_s!r}")
+        if self.vertical_control not in ("load", "position"):
+            raise ValueError(f"{type(self).__name__}.vertical_control must be 'load' or "
+                             f"'position', got {self.vertical_control!r}")
+        _check_positive(self, ("load_servo_tau_s", "settle_load_max_s"))
         if not (math.isfinite(self.speed_m_per_s) and self.speed_m_per_s != 0):
             raise ValueError(f"{type(self).__name__}.speed_m_per_s must be a non-zero number "
                              f"(m/s; negative drives towards -x), got {self.speed_m_per_s!r}")
@@ -167,6 +183,7 @@ def tangential_result(rig, tire: TireFEModel) -> dict:
            "wall_s": sum(r.wall_s for r in sess.runs),
            "energy_balance_error_1": sess.energy_balance_error(),
            "reached_load": sess.reached_load, "reached_force": reached,
+           "settled_load": sess.settled,
            "mass_scaling": s.mass_scaling, "threads": s.threads,
            "displacement_hold_m": x_hold, "force_hold_N": f_hold,
            "ground_fz_hold_N": fz_hold, "force_baseline_N": sess.drive_baseline_N,
@@ -183,3 +200,118 @@ def tangential_result(rig, tire: TireFEModel) -> dict:
                            "ground_fz_N": "vertical ground force"}, run)
     return {"record": record, f"{sym}_N_per_m": k, f"{sym}_slope_N_per_m": k_slope,
             "run": run, "history": h}
+
+
+def tangential_compliance_split(rig, tire: TireFEModel) -> dict:
+    """Where the rim-to-ground displacement of a displacement-controlled tangential test
+    (``rig``: :class:`LongitudinalStiffnessRig`, or the lateral rig, along ``rig.AXIS``)
+    comes from, and what the pressed contact looks like.
+
+    Same stages as ``rig`` (no release). At the end of the hold, the displacements along the
+    axis since the start of the drive (m) of the rim (``rim_m``), of the crown-ply nodes
+    (part 7) inside the contact arc (``carcass_m``) and of the tread surface nodes in contact
+    (``surface_m``: the contact's own share, split into the penalty's elastic stick
+    ``|f_t| / k_t`` (``stick_m``) and the rest, friction sliding (``sliding_m``)). Their
+    force ratios are the series shares: ``k_sidewall`` (rim to carcass: ring translation
+    and rotation), ``k_tread`` (carcass to contact surface: tread base and lugs), ``k_contact``;
+    their compliances add up to ``1 / k``.
+
+    The pressed contact: vertical ground force when the press stopped
+    (``fz_press_stop_N``), its mean over the baseline rest before the drive
+    (``fz_baseline_N``) and over the hold (``fz_hold_N``), the nodes in contact and how many
+    of them are lug nodes (``contact_nodes``, ``contact_lug_nodes``), the number of distinct
+    lug blocks they belong to (``contact_lugs``: face-connected groups of lug hexahedra), the
+    largest node's share of the vertical force and the fraction at the Coulomb limit at the
+    end of the hold (``sliding_fraction_1``).
+    """
+    import numpy as np
+
+    force_target = float(getattr(rig, rig.FORCE_FIELD))
+    sess = pressed_session(rig, tire)
+    s, axis, plane, mesh = sess.solver, rig.AXIS, sess.plane, tire.mesh
+    fz_stop = float(sess.ground_force()[2])
+    x0 = s.x.copy()
+    res, t_stop = sess.drive(axis, force_target, rig.speed_m_per_s, blend_s=rig.blend_s,
+                             hold_s=rig.hold_s, max_s=rig.max_s, baseline_s=rig.baseline_s,
+                             output_interval_s=rig.output_interval_s)
+    if t_stop is None:
+        raise RuntimeError(f"tangential_compliance_split: the ground's reaction did not reach "
+                           f"{force_target} N within max_s = {rig.max_s} s")
+    baseline = sess.runs[-2]
+    h = res.history
+    t_end = t_stop + rig.hold_s
+    force = steady_hold(h["t_s"], h["force_N"], t_stop, t_end)
+    fz_hold = steady_hold(h["t_s"], h["ground_fz_N"], t_stop, t_end)
+    # the baseline run records only the tangential force: take fz from the drive's first
+    # samples (the rim is still at rest there: the speed ramps up smoothly)
+    sign = 1.0 if rig.speed_m_per_s > 0 else -1.0
+    d = sign * (s.x[:, axis] - x0[:, axis])
+    touching = plane.gap < 0
+    contact = plane.nodes[touching]
+    theta = np.arctan2(mesh.X[:, 0], -mesh.X[:, 2])
+    half = float(np.abs(theta[contact]).max())
+    plies = np.unique(mesh.tri_conn[mesh.tri_part == 7])
+    under = plies[np.abs(theta[plies]) <= half]
+    fn = np.maximum(-plane.penalty.k_n[touching] * plane.gap[touching], 0.0)
+    ft = plane.ft[touching]
+    ftn = np.linalg.norm(ft, axis=1)
+    # the stick spring pulls a node back: f_t = -k_t (elastic tangential offset)
+    stick = float(np.mean(-sign * ft[:, axis] / plane.penalty.k_t[touching]))
+    rim = float(d[mesh.bead_nodes].mean())
+    carcass, surface = float(d[under].mean()), float(d[contact].mean())
+    lug_hex = mesh.hex_conn[mesh.hex_part == 1]
+    lug_nodes = np.unique(lug_hex)
+    in_lug = np.isin(contact, lug_nodes)
+    n_lugs = _lug_blocks_touched(lug_hex, contact[in_lug])
+
+    def k(dd):
+        return force / dd if dd != 0 else float("inf")
+
+    return {"force_N": force, "rim_m": rim, "carcass_m": carcass, "surface_m": surface,
+            "stick_m": stick, "sliding_m": surface - stick,
+            "k_N_per_m": k(rim), "k_sidewall_N_per_m": k(rim - carcass),
+            "k_tread_N_per_m": k(carcass - surface), "k_contact_N_per_m": k(surface),
+            "fz_press_stop_N": fz_stop,
+            "fz_drive_start_N": float(h["ground_fz_N"][0]) if len(h["ground_fz_N"]) else
+            float("nan"),
+            "fz_hold_N": fz_hold, "force_baseline_N": sess.drive_baseline_N,
+            "baseline_samples": int(len(baseline.history["t_s"])),
+            "contact_half_angle_deg": math.degrees(half), "contact_nodes": int(len(contact)),
+            "contact_lug_nodes": int(in_lug.sum()), "contact_lugs": n_lugs,
+            "max_node_share_1": float(fn.max() / fn.sum()) if fn.sum() > 0 else float("nan"),
+            "sliding_fraction_1": float(np.mean(ftn >= 0.99 * plane.mu * fn)),
+            "energy_balance_error_1": sess.energy_balance_error(),
+            "dt_s": s.dt, "mass_scaling": s.mass_scaling,
+            "wall_s": sum(r.wall_s for r in sess.runs)}
+
+
+def _lug_blocks_touched(lug_hex, nodes) -> int:
+    """Number of face-connected groups of lug hexahedra (``lug_hex`` (n, 8) node indices)
+    that own at least one of ``nodes``."""
+    import numpy as np
+
+    n = len(lug_hex)
+    parent = np.arange(n)
+
+    def find(a):
+        while parent[a] != a:
+            parent[a] = parent[parent[a]]
+            a = parent[a]
+        return a
+
+    faces = lug_hex[:, [[0, 1, 2, 3], [4, 5, 6, 7], [0, 1, 5, 4], [1, 2, 6, 5], [2, 3, 7, 6],
+                        [3, 0, 4, 7]]].reshape(-1, 4)
+    key = np.sort(faces, axis=1)
+    owner = np.repeat(np.arange(n), 6)
+    _, inv = np.unique(key, axis=0, return_inverse=True)
+    inv = inv.ravel()
+    first = {}
+    for f, e in zip(inv, owner):
+        if f in first:
+            ra, rb = find(first[f]), find(e)
+            if ra != rb:
+                parent[ra] = rb
+        else:
+            first[f] = e
+    touched = np.isin(lug_hex, nodes).any(axis=1)
+    return int(len({find(e) for e in np.nonzero(touched)[0]}))
