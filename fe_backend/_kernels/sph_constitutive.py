@@ -26,11 +26,12 @@ Stress in Voigt order (xx, yy, zz, xy, xz, yz), tension positive (Pa). One step 
    (shear strength c, phi) is returned after the cap; cone flow with psi = 0 is purely
    deviatoric, so the cap then stays satisfied and the pair of returns is the exact corner
    return. Cone dilation (psi > 0) does not soften the cap (kappa only grows).
-   Besides the power law, ``cap_exponent`` m = 0 selects the exponential law
-   p_c = p_c0 exp(H kappa / p_c0) (the log-linear normal compression line of critical-state
-   soil mechanics, Schofield and Wroth 1968) and m = -W < 0 DiMaggio and Sandler's (1971)
-   own hardening kappa = W (1 - exp(-(p_c - p_c0) / (H W))), which locks at kappa = W
-   (:func:`cap_pressure`). The last compacts a loose soil mostly at low pressure, so a soil
+   The law is an integer code ``cap_law`` (:data:`CAP_LAW_CODES`, from the card's named
+   ``cap_law``) with one shape parameter ``cap_param``: besides the power law (code 0,
+   ``cap_param`` m), the exponential law p_c = p_c0 exp(H kappa / p_c0) (code 1; the
+   log-linear normal compression line of critical-state soil mechanics, Schofield and Wroth
+   1968) and DiMaggio and Sandler's (1971) own hardening kappa = W (1 - exp(-(p_c - p_c0) /
+   (H W))) (code 2, ``cap_param`` W), which locks at kappa = W (:func:`cap_pressure`). The last compacts a loose soil mostly at low pressure, so a soil
    consolidated under the normal load of a shear box compacts little more when shearing
    raises its mean pressure, while the loose bed under a plate compacts by up to W.
 
@@ -70,7 +71,8 @@ import numpy as np
 
 from rigidring._jit import njit_parallel, njit_serial, prange
 
-__all__ = ["dp_return", "cap_pressure", "cap_slope", "cap_return", "update_stress",
+__all__ = ["CAP_POWER", "CAP_EXPONENTIAL", "CAP_DIMAGGIO_SANDLER", "CAP_LAW_CODES",
+           "dp_return", "cap_pressure", "cap_slope", "cap_return", "update_stress",
            "update_stress_cap", "artificial_stress", "eig_sym3", "mc_return",
            "mc_principal_return", "mohr_coulomb_constants", "update_stress_mc"]
 
@@ -182,49 +184,59 @@ def update_stress(n_real, sigma, grad_v, dt, bulk, shear, alpha_phi, alpha_psi, 
                 yielded[i] = 1
 
 
+#: integer codes of the cap hardening laws passed to the kernels (:data:`CAP_LAW_CODES`)
+CAP_POWER = 0
+CAP_EXPONENTIAL = 1
+CAP_DIMAGGIO_SANDLER = 2
+#: card ``cap_law`` name -> kernel code
+CAP_LAW_CODES = {"power": CAP_POWER, "exponential": CAP_EXPONENTIAL,
+                 "dimaggio_sandler": CAP_DIMAGGIO_SANDLER}
+
+
 @njit_serial
-def cap_pressure(kappa, p_c0, cap_modulus, cap_exponent):
+def cap_pressure(kappa, p_c0, cap_modulus, cap_law, cap_param):
     """Cap pressure (Pa) for the compactive plastic volumetric strain ``kappa`` (1, >= 0);
-    ``p_c0`` and ``cap_modulus`` H in Pa, ``cap_exponent`` m (1) selects the law:
+    ``p_c0`` and ``cap_modulus`` H in Pa; ``cap_law`` (int, :data:`CAP_LAW_CODES`) selects the
+    law and ``cap_param`` (1) is its shape parameter:
 
-    * m > 0, power law: p_c = p_c0 + H kappa^m;
-    * m = 0, exponential law: p_c = p_c0 exp(H kappa / p_c0), i.e. kappa = lambda*
+    * ``CAP_POWER`` (0), power law: p_c = p_c0 + H kappa^m, ``cap_param`` = m > 0;
+    * ``CAP_EXPONENTIAL`` (1): p_c = p_c0 exp(H kappa / p_c0), i.e. kappa = lambda*
       ln(p_c / p_c0), lambda* = p_c0 / H: the normal compression line of critical-state soil
-      mechanics (Schofield and Wroth 1968; Wood 1990, Sec. 4.2);
-    * m < 0, DiMaggio and Sandler's (1971) law with the locking compaction W = -m:
-      kappa = W (1 - exp(-(p_c - p_c0) / (H W))), i.e. p_c = p_c0 - H W ln(1 - kappa / W);
-      the soil compacts mostly below p_c0 + a few H W and locks at kappa = W (returned as
-      1e300 Pa there).
+      mechanics (Schofield and Wroth 1968; Wood 1990, Sec. 4.2); ``cap_param`` unused;
+    * ``CAP_DIMAGGIO_SANDLER`` (2), DiMaggio and Sandler's (1971) law with the locking
+      compaction W = ``cap_param`` > 0: kappa = W (1 - exp(-(p_c - p_c0) / (H W))), i.e.
+      p_c = p_c0 - H W ln(1 - kappa / W); the soil compacts mostly below p_c0 + a few H W and
+      locks at kappa = W (returned as 1e300 Pa there).
 
-    H is the slope dp_c/dkappa at kappa = 0 for m = 1, m = 0 and m < 0."""
+    H is the slope dp_c/dkappa at kappa = 0 for m = 1 and for the other two laws."""
     if kappa <= 0.0:
         return p_c0
-    if cap_exponent < 0.0:
-        w = -cap_exponent
+    if cap_law == CAP_DIMAGGIO_SANDLER:
+        w = cap_param
         if kappa >= w:
             return 1e300
         return p_c0 - cap_modulus * w * math.log1p(-kappa / w)
-    if cap_exponent == 0.0:
+    if cap_law == CAP_EXPONENTIAL:
         return p_c0 * math.exp(min(cap_modulus * kappa / p_c0, 700.0))
-    return p_c0 + cap_modulus * kappa ** cap_exponent
+    return p_c0 + cap_modulus * kappa ** cap_param
 
 
 @njit_serial
-def cap_slope(kappa, p_c0, cap_modulus, cap_exponent):
+def cap_slope(kappa, p_c0, cap_modulus, cap_law, cap_param):
     """dp_c / dkappa (Pa) of :func:`cap_pressure` at ``kappa`` (1, > 0) (1e300 at or past
     the locking compaction of the DiMaggio-Sandler law)."""
-    if cap_exponent < 0.0:
-        w = -cap_exponent
+    if cap_law == CAP_DIMAGGIO_SANDLER:
+        w = cap_param
         if kappa >= w:
             return 1e300
         return cap_modulus * w / (w - kappa)
-    if cap_exponent == 0.0:
+    if cap_law == CAP_EXPONENTIAL:
         return cap_modulus * math.exp(min(cap_modulus * kappa / p_c0, 700.0))
-    return cap_modulus * cap_exponent * kappa ** (cap_exponent - 1.0)
+    return cap_modulus * cap_param * kappa ** (cap_param - 1.0)
 
 
 @njit_serial
-def cap_return(s, kappa, bulk, p_c0, cap_modulus, cap_exponent):
+def cap_return(s, kappa, bulk, p_c0, cap_modulus, cap_law, cap_param):
     """Return the trial stress ``s`` (6,) Pa onto the flat compaction cap in place.
 
     With p* = -(s0 + s1 + s2) / 3 > p_c(kappa), solves
@@ -233,20 +245,20 @@ def cap_return(s, kappa, bulk, p_c0, cap_modulus, cap_exponent):
     (bisection otherwise), then adds K d to the normal stresses. Returns d (1), 0 if the
     trial state is inside the cap."""
     p = -(s[0] + s[1] + s[2]) / 3.0
-    pc = cap_pressure(kappa, p_c0, cap_modulus, cap_exponent)
+    pc = cap_pressure(kappa, p_c0, cap_modulus, cap_law, cap_param)
     if p <= pc:
         return 0.0
     lo = 0.0
     hi = (p - p_c0) / bulk
-    if cap_exponent < 0.0:
+    if cap_law == CAP_DIMAGGIO_SANDLER:
         # DiMaggio-Sandler: the cap locks at kappa = W; within 1e-12 W of it p_c is past
         # what float64 resolves (p_c0 + 27.6 H W), so a trial state above that is "locked":
         # compaction to the lock, the rest of the increment elastic
-        d_lock = -cap_exponent * (1.0 - 1e-12) - kappa
+        d_lock = cap_param * (1.0 - 1e-12) - kappa
         if d_lock <= 0.0:
             return 0.0
-        if p - bulk * d_lock >= cap_pressure(kappa + d_lock, p_c0, cap_modulus,
-                                             cap_exponent):
+        if p - bulk * d_lock >= cap_pressure(kappa + d_lock, p_c0, cap_modulus, cap_law,
+                                             cap_param):
             s[0] += bulk * d_lock
             s[1] += bulk * d_lock
             s[2] += bulk * d_lock
@@ -259,14 +271,14 @@ def cap_return(s, kappa, bulk, p_c0, cap_modulus, cap_exponent):
     tol = 1e-14 * hi + 1e-300
     for _it in range(100):
         kd = kappa + d
-        g = p - bulk * d - cap_pressure(kd, p_c0, cap_modulus, cap_exponent)
+        g = p - bulk * d - cap_pressure(kd, p_c0, cap_modulus, cap_law, cap_param)
         if g > 0.0:
             lo = d
         else:
             hi = d
         dg = bulk
         if kd > 0.0:
-            dg += cap_slope(kd, p_c0, cap_modulus, cap_exponent)
+            dg += cap_slope(kd, p_c0, cap_modulus, cap_law, cap_param)
         dn = d + g / dg
         if not (lo < dn < hi):
             dn = 0.5 * (lo + hi)
@@ -283,7 +295,7 @@ def cap_return(s, kappa, bulk, p_c0, cap_modulus, cap_exponent):
 
 @njit_parallel
 def update_stress_cap(n_real, sigma, grad_v, dt, bulk, shear, alpha_phi, alpha_psi, k_c,
-                      yielded, kappa, p_c0, cap_modulus, cap_exponent):
+                      yielded, kappa, p_c0, cap_modulus, cap_law, cap_param):
     """As :func:`update_stress` with the plastic returns on, plus the compaction cap: after
     the elastic predictor, the cap return (:func:`cap_return`, which grows ``kappa`` (n,) by
     the compaction increment), then the cone return (:func:`dp_return`). ``yielded`` (n,) int8
@@ -292,7 +304,7 @@ def update_stress_cap(n_real, sigma, grad_v, dt, bulk, shear, alpha_phi, alpha_p
         jaumann_predict(i, sigma, grad_v, dt, bulk, shear)
         t = sigma[i]
         flag = 0
-        dk = cap_return(t, kappa[i], bulk, p_c0, cap_modulus, cap_exponent)
+        dk = cap_return(t, kappa[i], bulk, p_c0, cap_modulus, cap_law, cap_param)
         if dk > 0.0:
             kappa[i] += dk
             flag = 2
@@ -553,7 +565,7 @@ def mohr_coulomb_constants(cohesion, friction_angle, dilatancy_angle):
 @njit_parallel
 def update_stress_mc(n_real, sigma, grad_v, dt, bulk, shear, sin_phi, sin_psi, c_cos2,
                      inner_alpha, inner_k, yielded, kappa, use_cap, p_c0, cap_modulus,
-                     cap_exponent):
+                     cap_law, cap_param):
     """Stress update with the Mohr-Coulomb surface (:func:`mc_return`; constants from
     :func:`mohr_coulomb_constants`): Jaumann elastic predictor, then (if ``use_cap`` is 1) the
     flat compaction cap (:func:`cap_return`, growing ``kappa``), then the Mohr-Coulomb
@@ -564,7 +576,7 @@ def update_stress_mc(n_real, sigma, grad_v, dt, bulk, shear, sin_phi, sin_psi, c
         t = sigma[i]
         flag = 0
         if use_cap != 0:
-            dk = cap_return(t, kappa[i], bulk, p_c0, cap_modulus, cap_exponent)
+            dk = cap_return(t, kappa[i], bulk, p_c0, cap_modulus, cap_law, cap_param)
             if dk > 0.0:
                 kappa[i] += dk
                 flag = 2

@@ -102,7 +102,9 @@ def register(sub) -> None:
     src.add_argument("--preset", choices=("clayey_loam", "lete_sand"),
                      help="shipped spec of the reference study's soils")
     k.add_argument("--cache", metavar="DIR", default=None,
-                   help="folder of cached rig runs (default: none, nothing is reused)")
+                   help="folder of cached rig runs (default: none, nothing is reused); a "
+                   "run's key hashes its card, rig settings and the soil code (SPH kernels, "
+                   "solver, rigs, cards), so runs made before a code change are not reused")
     k.add_argument("--max-evaluations", type=int, default=None, metavar="N",
                    help="override the spec's plate-rig budget of the compaction block")
     k.add_argument("--write-card", metavar="FILE.json", default=None,

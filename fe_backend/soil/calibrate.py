@@ -31,8 +31,10 @@ forward-difference Jacobians in bounded, optionally logarithmic, coordinates on 
 rig; last, the strength is corrected by the measured box error (a fixed-point iteration on
 the target, ``max_strength_iterations`` sets of box runs), and the final residuals are those
 of the final card. Every rig run is stored in a
-cache folder under the SHA-256 of its card and rig settings, so an interrupted calibration
-resumes without rerunning anything, and a finished one is reproduced from the cache.
+cache folder under the SHA-256 of its card, rig settings and the source of the soil code
+(:func:`code_hash`: SPH kernels, solver, rigs, tools, cards), so an interrupted calibration
+resumes without rerunning anything, a finished one is reproduced from the cache, and a code
+change invalidates the cached runs instead of reusing them.
 
 References
 ----------
@@ -75,6 +77,7 @@ _FREE = {
     "cap_modulus_Pa": ("cap_modulus", 1.0, True),
     "cap_pressure_Pa": ("cap_pressure", 1.0, True),
     "cap_exponent_1": ("cap_exponent", 1.0, False),
+    "cap_locking_strain_1": ("cap_locking_strain", 1.0, False),
     "bulk_modulus_Pa": ("bulk_modulus", 1.0, True),
     "shear_modulus_Pa": ("shear_modulus", 1.0, True),
     "cohesion_Pa": ("cohesion", 1.0, False),
@@ -159,7 +162,8 @@ def _check_keys(obj, allowed, where):
 def _base_card(obj, where) -> SoilCard:
     _check_keys(obj, {"study_card", "friction_angle_deg", "dilatancy_angle_deg",
                       "negative_poisson", "target_poisson", "direct", "cap_pressure_Pa",
-                      "cap_modulus_Pa", "cap_exponent_1", "cohesion_Pa", "yield_surface"}, where)
+                      "cap_modulus_Pa", "cap_exponent_1", "cap_law", "cap_locking_strain_1",
+                      "cohesion_Pa", "yield_surface"}, where)
     if "direct" in obj:
         card = SoilCard.from_dict(obj["direct"], where=f"{where}.direct")
     elif "study_card" in obj:
@@ -186,6 +190,18 @@ def _base_card(obj, where) -> SoilCard:
             changes[field] = _num(obj, key, where)
     if "yield_surface" in obj:
         changes["yield_surface"] = obj["yield_surface"]
+    if "cap_law" in obj:
+        changes["cap_law"] = obj["cap_law"]
+        changes["cap_locking_strain"] = (_num(obj, "cap_locking_strain_1", where)
+                                         if "cap_locking_strain_1" in obj else None)
+        if obj["cap_law"] != "power" and "cap_exponent_1" not in obj:
+            changes["cap_exponent"] = 1.0
+    elif "cap_exponent_1" in obj:
+        # the older encoding of the law in the sign of cap_exponent_1 (SoilCard, cap_law None)
+        changes["cap_law"] = None
+        changes["cap_locking_strain"] = None
+    elif "cap_locking_strain_1" in obj:
+        changes["cap_locking_strain"] = _num(obj, "cap_locking_strain_1", where)
     try:
         return dataclasses.replace(card, **changes) if changes else card
     except ParameterError as exc:
@@ -201,9 +217,14 @@ def parse_spec(obj: dict, where: str = "spec") -> CalibrationSpec:
         card            base card: {"study_card": "lete_sand", "friction_angle_deg": 31.1,
                         "negative_poisson": "keep_bulk", "target_poisson": 0.3} or
                         {"direct": {SoilCard.as_dict() keys}}; optional "cap_pressure_Pa",
-                        "cap_modulus_Pa", "cap_exponent_1", "cohesion_Pa" override the card;
+                        "cap_modulus_Pa", "cap_law" ("power", "exponential" or
+                        "dimaggio_sandler"), "cap_exponent_1" (m of the power law),
+                        "cap_locking_strain_1" (W of DiMaggio-Sandler), "cohesion_Pa"
+                        override the card ("cap_exponent_1" without "cap_law": the older
+                        encoding, 0 exponential, -W DiMaggio-Sandler);
                         "yield_surface": "drucker_prager" (default) or "mohr_coulomb"
-        free            {"cap_modulus_Pa": [lo, hi], "cap_exponent_1": [lo, hi],
+        free            {"cap_modulus_Pa": [lo, hi], "cap_exponent_1": [lo, hi] (power law),
+                        "cap_locking_strain_1": [lo, hi] (DiMaggio-Sandler),
                         "friction_angle_deg": [lo, hi], "cohesion_Pa": [lo, hi], ...}
         targets         {"bekker": {"n_1", "k_c_kN_per_m_n1" or "k_c_N_per_m_n1",
                                     "k_phi_kN_per_m_n2" or "k_phi_N_per_m_n2",
@@ -248,6 +269,16 @@ def parse_spec(obj: dict, where: str = "spec") -> CalibrationSpec:
         if field.startswith("cap_") and not card.has_cap and field != "cap_pressure":
             raise CalibrationError(f"{where}.free.{key}: the base card has no cap; give "
                                    f"{where}.card.cap_pressure_Pa")
+        need = {"cap_exponent": "power", "cap_locking_strain": "dimaggio_sandler"}
+        if field in need and card.has_cap and card.cap_law != need[field]:
+            raise CalibrationError(f"{where}.free.{key}: a parameter of the {need[field]!r} "
+                                   f"cap law, but the base card's cap_law is "
+                                   f"{card.cap_law!r} (set {where}.card.cap_law)")
+        if field == "cap_exponent" and lo <= 0:
+            raise CalibrationError(f"{where}.free.{key}: the power-law exponent m must stay "
+                                   f"> 0, got [{lo}, {hi}] (the DiMaggio-Sandler law is "
+                                   "cap_law 'dimaggio_sandler' with a free "
+                                   "cap_locking_strain_1 = W)")
         free.append(Parameter(field, lo, hi, log))
     tg = obj.get("targets")
     if not tg:
@@ -333,14 +364,45 @@ def parse_spec(obj: dict, where: str = "spec") -> CalibrationSpec:
 
 # ---- rigs with a cache --------------------------------------------------------------------
 
-def _key(kind: str, card: SoilCard, rig: dict) -> str:
-    text = json.dumps({"kind": kind, "card": card.as_dict(), "rig": rig}, sort_keys=True)
+#: source files whose text enters every cache key: the SPH kernels, the soil solver, rigs,
+#: tools and card code (a change in any of them gives new keys, so no stale run is reused)
+_CODE_FILES = ("fe_backend/soil/materials.py", "fe_backend/soil/rigs.py",
+               "fe_backend/soil/box.py", "fe_backend/soil/tools.py",
+               "fe_backend/soil/solver.py", "fe_backend/soil/particles.py",
+               "fe_backend/soil/neighbours.py", "fe_backend/_kernels/sph_*.py",
+               "rigidring/_jit.py")
+
+
+def code_hash(root: str | Path | None = None) -> str:
+    """SHA-256 (hex) of the source files that decide a rig run's result
+    (:data:`_CODE_FILES`: the SPH kernels, solver, rigs, tools and cards), path and bytes in
+    sorted path order, under ``root`` (default: the installed packages' parent folder);
+    part of every cache key of :class:`RigRunner`."""
+    root = Path(__file__).resolve().parents[2] if root is None else Path(root)
+    h = hashlib.sha256()
+    paths = sorted({p for pattern in _CODE_FILES for p in root.glob(pattern)})
+    if not paths:
+        raise CalibrationError(f"no soil source files found under {root} for the cache key")
+    for path in paths:
+        h.update(path.relative_to(root).as_posix().encode())
+        h.update(b"\0")
+        h.update(path.read_bytes())
+    return h.hexdigest()
+
+
+def _key(kind: str, card: SoilCard, rig: dict, code: str | None = None) -> str:
+    text = json.dumps({"kind": kind, "card": card.as_dict(), "rig": rig,
+                       "code": code_hash() if code is None else code}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()
 
 
 class RigRunner:
     """Runs the plate and shear-box rigs for cards, caching each run in ``cache_dir``
     (one JSON file per run, written atomically; None: in memory only).
+
+    A run's key is the SHA-256 of its kind, card, rig settings and :func:`code_hash` (the
+    source of the SPH kernels, solver, rigs, tools and cards, read once per runner), so a
+    code change never serves a stale run: after one, the cache simply misses.
 
     Attributes
     ----------
@@ -355,9 +417,10 @@ class RigRunner:
         self._memory: dict = {}
         self.runs = 0
         self.hits = 0
+        self.code = code_hash()
 
     def _cached(self, kind, card, rig, compute):
-        key = _key(kind, card, rig)
+        key = _key(kind, card, rig, self.code)
         if key in self._memory:
             self.hits += 1
             return self._memory[key]

@@ -5,12 +5,18 @@ cohesion and friction angle, dilatancy angle (SI: kg/m^3, Pa, Pa, Pa, rad, rad).
 Drucker-Prager constants follow from (c, phi, psi) by the plane-strain match of Bui et al.
 (2008, Eq. 22).
 
-A card may carry a compaction cap (``cap_pressure`` p_c0, ``cap_modulus`` H, ``cap_exponent``
-m): the mean pressure p = -I1 / 3 (compression positive) is bounded by
-p_c(kappa) = p_c0 + H kappa^m, kappa the compactive plastic volumetric strain (the flat-cap limit
-of DiMaggio and Sandler 1971; return mapping in :mod:`fe_backend._kernels.sph_constitutive`),
-or by the exponential law (``cap_exponent`` 0) or DiMaggio and Sandler's own saturating law
-kappa = W (1 - exp(-(p_c - p_c0) / (H W))) (``cap_exponent`` -W), see :attr:`SoilCard.cap_law`.
+A card may carry a compaction cap (``cap_pressure`` p_c0, ``cap_modulus`` H and the named
+hardening law ``cap_law``): the mean pressure p = -I1 / 3 (compression positive) is bounded by
+p_c(kappa), kappa the compactive plastic volumetric strain: the power law
+p_c = p_c0 + H kappa^m (``cap_law="power"``, m = ``cap_exponent``; the flat-cap limit of
+DiMaggio and Sandler 1971), the exponential law p_c = p_c0 exp(H kappa / p_c0)
+(``"exponential"``) or DiMaggio and Sandler's own saturating law
+kappa = W (1 - exp(-(p_c - p_c0) / (H W))) (``"dimaggio_sandler"``, W =
+``cap_locking_strain``); return mapping in :mod:`fe_backend._kernels.sph_constitutive`, which
+receives the law as an integer code (:attr:`SoilCard.cap_law_code`). Cards written before the
+named law (``cap_exponent`` 0 for the exponential law, -W for DiMaggio-Sandler, no
+``cap_law``) are read as the same law with the same numbers, so they give the same results
+bit for bit.
 Under a plate the soil then compacts (punching) instead of only deforming elastically, which is
 what Bekker's pressure-sinkage curve describes; the shear strength on the cone stays (c, phi),
 so a shear box still measures the card's strength. Without ``cap_pressure`` the soil is the
@@ -65,10 +71,13 @@ from rigidring.errors import DataFileError
 from rigidring.params import ParameterError
 
 __all__ = ["SoilCard", "StudyCard", "load_study_cards", "drucker_prager_constants",
-           "YIELD_SURFACES"]
+           "YIELD_SURFACES", "CAP_LAWS"]
 
 #: shear yield surfaces of a card
 YIELD_SURFACES = ("drucker_prager", "mohr_coulomb")
+#: compaction-cap hardening laws of a card (kernel codes 0, 1, 2 in this order; see
+#: :data:`fe_backend._kernels.sph_constitutive.CAP_LAW_CODES`)
+CAP_LAWS = ("power", "exponential", "dimaggio_sandler")
 
 
 def _check_finite(name: str, value: float, unit: str) -> float:
@@ -107,11 +116,8 @@ class SoilCard:
     cap_pressure : float (Pa) or None, initial cap pressure p_c0 >= 0 (compression positive);
         None (default): no cap
     cap_modulus : float (Pa), hardening modulus H >= 0 of p_c = p_c0 + H kappa^m, default 0
-    cap_exponent : float (1), the hardening law (:attr:`cap_law`): m in (0, 4] the power law
-        p_c = p_c0 + H kappa^m (default 1, linear); m = 0 the exponential law
-        p_c = p_c0 exp(H kappa / p_c0) (critical-state normal compression line, lambda* =
-        p_c0 / H); m in (-1, 0) DiMaggio and Sandler's (1971) law
-        kappa = W (1 - exp(-(p_c - p_c0) / (H W))) with the locking compaction W = -m
+    cap_exponent : float (1), exponent m in (0, 4] of the power law p_c = p_c0 + H kappa^m
+        (default 1, linear); not used by the other laws (leave it at 1)
     yield_surface : {"drucker_prager", "mohr_coulomb"}, the shear yield surface: the
         Drucker-Prager cone matched to (c, phi) in plane strain (default; Bui et al. 2008), or
         the Mohr-Coulomb hexagonal pyramid itself (return mapping in principal stresses,
@@ -121,6 +127,16 @@ class SoilCard:
         sin(phi_tc))) = alpha_phi); a circular plate loads the soil below it close to triaxial
         compression, so its bearing capacity is that of a much weaker soil. Mohr-Coulomb has
         the angle phi in every stress state.
+    cap_law : {"power", "exponential", "dimaggio_sandler"} or None, the cap hardening law:
+        the power law above; the exponential law p_c = p_c0 exp(H kappa / p_c0)
+        (critical-state normal compression line kappa = lambda* ln(p_c / p_c0), lambda* =
+        p_c0 / H; needs p_c0 > 0); DiMaggio and Sandler's (1971)
+        kappa = W (1 - exp(-(p_c - p_c0) / (H W))) with W = ``cap_locking_strain``. None
+        (default) reads the older encoding in ``cap_exponent``: m > 0 power, m = 0
+        exponential, m = -W < 0 DiMaggio-Sandler (the card is stored with the named law,
+        ``cap_exponent`` 1 and ``cap_locking_strain`` W)
+    cap_locking_strain : float (1) or None, W in (0, 1) of the DiMaggio-Sandler law (the
+        compaction at which the soil locks); None for the other laws
 
     Raises
     ------
@@ -141,6 +157,8 @@ class SoilCard:
     cap_modulus: float = 0.0
     cap_exponent: float = 1.0
     yield_surface: str = "drucker_prager"
+    cap_law: str | None = None
+    cap_locking_strain: float | None = None
 
     def __post_init__(self):
         if self.yield_surface not in YIELD_SURFACES:
@@ -182,16 +200,51 @@ class SoilCard:
         if h < 0.0:
             raise ParameterError(f"card {self.name!r}: cap_modulus must be >= 0 Pa, got {h!r}")
         m = _check_finite("cap_exponent", self.cap_exponent, "1")
-        if not -1.0 < m <= 4.0:
-            raise ParameterError(f"card {self.name!r}: cap_exponent must be in (0, 4] (power "
-                                 "law), 0 (exponential law) or in (-1, 0) (DiMaggio-Sandler "
-                                 f"law, locking compaction W = -m), got {m!r}")
-        if m == 0.0 and self.cap_pressure is not None and self.cap_pressure <= 0.0:
-            raise ParameterError(f"card {self.name!r}: the exponential cap law (cap_exponent "
-                                 "0, p_c = p_c0 exp(H kappa / p_c0)) needs cap_pressure > 0 "
-                                 f"Pa, got {self.cap_pressure!r}")
+        law, w = self.cap_law, self.cap_locking_strain
+        if law is None:
+            # the older encoding of the law in the sign of cap_exponent
+            if not -1.0 < m <= 4.0:
+                raise ParameterError(f"card {self.name!r}: cap_exponent must be in (0, 4] "
+                                     "(power law), 0 (exponential law) or in (-1, 0) "
+                                     "(DiMaggio-Sandler law, locking compaction W = -m) when "
+                                     f"cap_law is not given, got {m!r}")
+            if m < 0.0:
+                law, w, m = "dimaggio_sandler", -m, 1.0
+            elif m == 0.0:
+                law, m = "exponential", 1.0
+            else:
+                law = "power"
+        if law not in CAP_LAWS:
+            raise ParameterError(f"card {self.name!r}: cap_law must be one of {CAP_LAWS}, got "
+                                 f"{law!r}")
+        if law == "power":
+            if not 0.0 < m <= 4.0:
+                raise ParameterError(f"card {self.name!r}: cap_exponent (power cap law "
+                                     f"p_c = p_c0 + H kappa^m) must be in (0, 4], got {m!r}")
+        elif m != 1.0:
+            raise ParameterError(f"card {self.name!r}: cap_exponent is the exponent of the "
+                                 f"power cap law and is not used by cap_law {law!r}; leave it "
+                                 f"at 1, got {m!r}")
+        if law == "dimaggio_sandler":
+            if w is None:
+                raise ParameterError(f"card {self.name!r}: cap_law 'dimaggio_sandler' needs "
+                                     "cap_locking_strain W in (0, 1)")
+            w = _check_finite("cap_locking_strain", w, "1")
+            if not 0.0 < w < 1.0:
+                raise ParameterError(f"card {self.name!r}: cap_locking_strain W must be in "
+                                     f"(0, 1), got {w!r}")
+        elif w is not None:
+            raise ParameterError(f"card {self.name!r}: cap_locking_strain is the locking "
+                                 "compaction of the DiMaggio-Sandler law and is not used by "
+                                 f"cap_law {law!r}; leave it None, got {w!r}")
+        if law == "exponential" and self.cap_pressure is not None and self.cap_pressure <= 0.0:
+            raise ParameterError(f"card {self.name!r}: the exponential cap law (p_c = p_c0 "
+                                 "exp(H kappa / p_c0)) needs cap_pressure > 0 Pa, got "
+                                 f"{self.cap_pressure!r}")
         object.__setattr__(self, "cap_modulus", h)
         object.__setattr__(self, "cap_exponent", m)
+        object.__setattr__(self, "cap_law", law)
+        object.__setattr__(self, "cap_locking_strain", w)
 
     @property
     def has_cap(self) -> bool:
@@ -199,25 +252,17 @@ class SoilCard:
         return self.cap_pressure is not None
 
     @property
-    def cap_law(self) -> str:
-        """``"power"`` (p_c = p_c0 + H kappa^m, m = ``cap_exponent`` > 0),
-        ``"exponential"`` (``cap_exponent`` 0: p_c = p_c0 exp(H kappa / p_c0), the
-        log-linear normal compression line kappa = lambda* ln(p_c / p_c0) of critical-state
-        soil mechanics, lambda* = p_c0 / H; Schofield and Wroth 1968) or
-        ``"dimaggio_sandler"`` (``cap_exponent`` -W < 0: kappa = W (1 - exp(-(p_c - p_c0) /
-        (H W))); DiMaggio and Sandler 1971)."""
-        if self.cap_exponent < 0.0:
-            return "dimaggio_sandler"
-        return "exponential" if self.cap_exponent == 0.0 else "power"
+    def cap_law_code(self) -> int:
+        """Integer code of :attr:`cap_law` passed to the stress kernels (0 power,
+        1 exponential, 2 DiMaggio-Sandler)."""
+        return CAP_LAWS.index(self.cap_law)
 
     @property
-    def cap_locking_strain(self) -> float:
-        """W = -``cap_exponent`` (1) of the DiMaggio-Sandler cap law: the compaction at which
-        the soil locks (kappa = W (1 - exp(-(p_c - p_c0) / (H W))))."""
-        if not self.has_cap or self.cap_law != "dimaggio_sandler":
-            raise ParameterError(f"card {self.name!r}: cap_locking_strain needs the "
-                                 "DiMaggio-Sandler cap law (cap_exponent < 0)")
-        return -self.cap_exponent
+    def cap_param(self) -> float:
+        """Shape parameter of the cap law passed to the kernels (1): m for the power law,
+        W for DiMaggio-Sandler, unused (1) for the exponential law."""
+        return self.cap_locking_strain if self.cap_law == "dimaggio_sandler" else \
+            self.cap_exponent
 
     @property
     def cap_compression_index(self) -> float:
@@ -225,7 +270,7 @@ class SoilCard:
         per unit of ln(p_c) (Cam-clay's (lambda - kappa) / (1 + e_0)); inf for H = 0."""
         if not self.has_cap or self.cap_law != "exponential":
             raise ParameterError(f"card {self.name!r}: cap_compression_index needs the "
-                                 "exponential cap law (cap_exponent 0)")
+                                 "exponential cap law (cap_law 'exponential')")
         return self.cap_pressure / self.cap_modulus if self.cap_modulus > 0 else math.inf
 
     def cap_pressure_at(self, kappa):
@@ -241,7 +286,7 @@ class SoilCard:
             return self.cap_pressure * np.exp(np.minimum(self.cap_modulus * k
                                                          / self.cap_pressure, 700.0))
         if self.cap_law == "dimaggio_sandler":
-            w = -self.cap_exponent
+            w = self.cap_locking_strain
             with np.errstate(divide="ignore", invalid="ignore"):
                 out = self.cap_pressure - self.cap_modulus * w * np.log1p(-k / w)
             return np.where(k < w, out, np.inf)
@@ -265,7 +310,7 @@ class SoilCard:
             ratio = np.maximum(p, self.cap_pressure) / self.cap_pressure
             return self.cap_pressure / self.cap_modulus * np.log(ratio)
         if self.cap_law == "dimaggio_sandler":
-            w = -self.cap_exponent
+            w = self.cap_locking_strain
             return w * -np.expm1(-excess / (self.cap_modulus * w))
         return (excess / self.cap_modulus) ** (1.0 / self.cap_exponent)
 
@@ -274,7 +319,9 @@ class SoilCard:
         """Card from the unit-suffixed keys of :meth:`as_dict` (``density_kg_per_m3``,
         ``bulk_modulus_Pa``, ``shear_modulus_Pa``, ``cohesion_Pa``, ``friction_angle_rad``,
         optional ``dilatancy_angle_rad``, ``name``, ``cap_pressure_Pa``, ``cap_modulus_Pa``,
-        ``cap_exponent_1``, ``yield_surface`` (default ``drucker_prager``); derived keys such as ``young_modulus_Pa`` are ignored).
+        ``cap_exponent_1``, ``cap_law``, ``cap_locking_strain_1``, ``yield_surface``
+        (default ``drucker_prager``); derived keys such as ``young_modulus_Pa`` are ignored;
+        a card without ``cap_law`` is read in the older encoding of :class:`SoilCard`).
 
         Raises
         ------
@@ -289,14 +336,16 @@ class SoilCard:
         if missing:
             raise ParameterError(f"{where}: missing key(s) {missing} (expected {list(need)} "
                                  "and optional dilatancy_angle_rad, cap_pressure_Pa, "
-                                 "cap_modulus_Pa, cap_exponent_1)")
+                                 "cap_modulus_Pa, cap_exponent_1, cap_law, "
+                                 "cap_locking_strain_1, yield_surface)")
         try:
             return cls(d["density_kg_per_m3"], d["bulk_modulus_Pa"], d["shear_modulus_Pa"],
                        d["cohesion_Pa"], d["friction_angle_rad"],
                        d.get("dilatancy_angle_rad", 0.0), str(d.get("name", "soil")),
                        d.get("cap_pressure_Pa"), d.get("cap_modulus_Pa", 0.0),
                        d.get("cap_exponent_1", 1.0),
-                       d.get("yield_surface", "drucker_prager"))
+                       d.get("yield_surface", "drucker_prager"), d.get("cap_law"),
+                       d.get("cap_locking_strain_1"))
         except ParameterError as exc:
             raise ParameterError(f"{where}: {exc}") from None
 
@@ -344,9 +393,8 @@ class SoilCard:
 
     def as_dict(self) -> dict:
         """Fields in SI with unit-suffixed names, for records and ``--json``
-        (``yield_surface`` only when it is not the default Drucker-Prager cone, so the
-        dictionaries, and the cache keys made from them, of Drucker-Prager cards are as
-        before)."""
+        (``yield_surface`` only when it is not the default Drucker-Prager cone, ``cap_law``
+        and ``cap_locking_strain_1`` only for a card with a cap)."""
         d = asdict(self)
         return {"name": d["name"], "density_kg_per_m3": self.density,
                 "bulk_modulus_Pa": self.bulk_modulus, "shear_modulus_Pa": self.shear_modulus,
@@ -356,7 +404,9 @@ class SoilCard:
                 "cap_pressure_Pa": self.cap_pressure, "cap_modulus_Pa": self.cap_modulus,
                 "cap_exponent_1": self.cap_exponent,
                 **({"yield_surface": self.yield_surface}
-                   if self.yield_surface != "drucker_prager" else {})}
+                   if self.yield_surface != "drucker_prager" else {}),
+                **({"cap_law": self.cap_law, "cap_locking_strain_1": self.cap_locking_strain}
+                   if self.has_cap else {})}
 
 
 @dataclass(frozen=True)

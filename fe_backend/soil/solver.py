@@ -324,12 +324,12 @@ class SPHSolver:
                                 card.shear_modulus, *self._mc, self.yielded, self.kappa,
                                 1 if card.has_cap else 0,
                                 card.cap_pressure if card.has_cap else 0.0,
-                                card.cap_modulus, card.cap_exponent)
+                                card.cap_modulus, card.cap_law_code, card.cap_param)
         elif card.has_cap and self.settings.plastic:
             kc.update_stress_cap(n, self.sigma, self.grad_v, self.dt, card.bulk_modulus,
                                  card.shear_modulus, self.alpha_phi, self.alpha_psi, self.k_c,
                                  self.yielded, self.kappa, card.cap_pressure,
-                                 card.cap_modulus, card.cap_exponent)
+                                 card.cap_modulus, card.cap_law_code, card.cap_param)
         else:
             kc.update_stress(n, self.sigma, self.grad_v, self.dt, card.bulk_modulus,
                              card.shear_modulus, self.alpha_phi, self.alpha_psi, self.k_c,

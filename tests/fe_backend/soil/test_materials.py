@@ -137,7 +137,7 @@ def _strain_path(rate, n_steps, dt, sigma0, alpha_phi, alpha_psi, k_c, p_c0=P_C0
     out_s, out_k, out_f = [], [], []
     for _ in range(n_steps):
         update_stress_cap(1, sig, gv, dt, K_BULK, G_SHEAR, alpha_phi, alpha_psi, k_c, flag,
-                          kappa, p_c0, H_CAP, M_CAP)
+                          kappa, p_c0, H_CAP, 0, M_CAP)
         out_s.append(sig[0].copy())
         out_k.append(kappa[0])
         out_f.append(flag[0])
@@ -181,7 +181,7 @@ def test_cap_return_equals_numpy_root_of_the_consistency_equation():
         p = -s[:3].mean()
         pc = P_C0 + H_CAP * kappa ** m
         t = s.copy()
-        d = cap_return(t, kappa, K_BULK, P_C0, H_CAP, m)
+        d = cap_return(t, kappa, K_BULK, P_C0, H_CAP, 0, m)
         if p <= pc:
             inside += 1
             assert d == 0.0 and np.array_equal(t, s)
@@ -253,7 +253,7 @@ def test_cap_kernel_without_a_reachable_cap_is_bit_identical_to_drucker_prager()
     fa, fb = np.zeros(n, np.int8), np.zeros(n, np.int8)
     kappa = np.zeros(n)
     update_stress(n, a, gv, 2e-3, 5e6, 2e6, 0.16, 0.05, 3e3, 1, fa)
-    update_stress_cap(n, b, gv, 2e-3, 5e6, 2e6, 0.16, 0.05, 3e3, fb, kappa, 1e30, 1e6, 1.0)
+    update_stress_cap(n, b, gv, 2e-3, 5e6, 2e6, 0.16, 0.05, 3e3, fb, kappa, 1e30, 1e6, 0, 1.0)
     assert fa.sum() > 100
     assert np.array_equal(a, b) and np.array_equal(fa, fb) and kappa.max() == 0.0
 

@@ -110,14 +110,14 @@ def test_kernel_stress_update_is_elastic_inside_and_bounded_outside():
     flag = np.zeros(1, dtype=np.int8)
     kappa = np.zeros(1)
     gv = np.array([(-np.eye(3)).ravel()])
-    update_stress_mc(1, sig, gv, 1e-6, K, G, *consts, flag, kappa, 0, 0.0, 0.0, 1.0)
+    update_stress_mc(1, sig, gv, 1e-6, K, G, *consts, flag, kappa, 0, 0.0, 0.0, 0, 1.0)
     assert flag[0] == 0
     assert -sig[0, :3].mean() == pytest.approx(20e3 + K * 3e-6, rel=1e-12)
     shear = np.zeros((3, 3))
     shear[0, 2] = 50.0
     gv = np.array([shear.ravel()])
     for _ in range(200):
-        update_stress_mc(1, sig, gv, 1e-5, K, G, *consts, flag, kappa, 0, 0.0, 0.0, 1.0)
+        update_stress_mc(1, sig, gv, 1e-5, K, G, *consts, flag, kappa, 0, 0.0, 0.0, 0, 1.0)
     assert flag[0] in (1, 2)
     assert abs(_mc_f(sig[0], card.cohesion, card.friction_angle)) <= 1e-9 * 20e3
 

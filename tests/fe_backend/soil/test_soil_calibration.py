@@ -76,6 +76,56 @@ def test_calibration_recovers_the_cap_modulus_on_a_tiny_plate_rig(tmp_path):
     assert again["found_cap_modulus_Pa"] == res["found_cap_modulus_Pa"]
 
 
+def test_cache_key_changes_with_the_soil_code(tmp_path):
+    """The rig-run cache key hashes the soil code: the same card and rig with another code
+    hash give another key; :func:`code_hash` of a copy of the source tree equals the
+    installed one, and changes when one byte of the stress kernel changes (so a runner made
+    after a kernel change misses every run cached before it)."""
+    import shutil
+    from pathlib import Path
+
+    from fe_backend.soil.calibrate import RigRunner, _CODE_FILES, _key, code_hash
+
+    card = load_calibrated_card("lete_sand")
+    rig = {"spacing": 0.05}
+    assert _key("plate", card, rig, "a" * 64) != _key("plate", card, rig, "b" * 64)
+    assert _key("plate", card, rig) == _key("plate", card, rig, code_hash())
+    assert RigRunner(None).code == code_hash()
+    root = Path(__file__).resolve().parents[3]
+    for pattern in _CODE_FILES:
+        for src in root.glob(pattern):
+            dst = tmp_path / src.relative_to(root)
+            dst.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(src, dst)
+    assert code_hash(tmp_path) == code_hash()
+    kernel = tmp_path / "fe_backend" / "_kernels" / "sph_constitutive.py"
+    kernel.write_text(kernel.read_text() + "#")
+    assert code_hash(tmp_path) != code_hash()
+
+
+def test_spec_named_cap_law_and_the_older_encoding():
+    """A spec's card takes the named cap law (``cap_law``, ``cap_locking_strain_1``) or the
+    older sign encoding of ``cap_exponent_1``: both give the same card; a free parameter of
+    another law, or a power-law exponent range reaching m <= 0, is refused naming the key."""
+    base = {"study_card": "lete_sand", "friction_angle_deg": 31.1, "cap_pressure_Pa": 1e3,
+            "cap_modulus_Pa": 3e4}
+    targets = {"sinkage": [{"sinkage_m": 0.01, "pressure_Pa": 1e5}]}
+    named = parse_spec({"card": {**base, "cap_law": "dimaggio_sandler",
+                                 "cap_locking_strain_1": 0.09},
+                        "free": {"cap_locking_strain_1": [0.02, 0.3]}, "targets": targets})
+    older = parse_spec({"card": {**base, "cap_exponent_1": -0.09}, "targets": targets})
+    assert named.card == older.card and named.card.cap_locking_strain == 0.09
+    with pytest.raises(CalibrationError, match=r"free.cap_exponent_1.*dimaggio_sandler"):
+        parse_spec({"card": {**base, "cap_exponent_1": -0.09},
+                    "free": {"cap_exponent_1": [-0.3, -0.02]}, "targets": targets})
+    with pytest.raises(CalibrationError, match=r"free.cap_exponent_1.*> 0"):
+        parse_spec({"card": base, "free": {"cap_exponent_1": [-0.3, 1.0]},
+                    "targets": targets})
+    clay = parse_spec(load_preset("clayey_loam"))
+    assert (clay.card.cap_law, clay.card.cap_locking_strain) == ("dimaggio_sandler", 0.0933)
+    assert clay.free[0].name == "cap_locking_strain"
+
+
 @pytest.mark.parametrize("edit, match", [
     (lambda s: s.pop("targets"), "targets"),
     (lambda s: s["free"].update(cap_modulus_Pa=[5.0]), r"free.cap_modulus_Pa"),
