@@ -1,7 +1,16 @@
 """Rigid box walls of the SPH soil by mirror (ghost) particles.
 
-Each soil particle within ``reach`` (m) of a wall face gets a ghost mirrored through that face
-(and through the edges and the corner where several faces are near: up to 7 ghosts). A ghost
+Each soil particle near a wall face gets a ghost mirrored through that face (and through the
+edges and the corner where several faces are near: up to 7 ghosts). "Near" is closer than
+``reach - d_min`` (m), ``reach`` the neighbour search radius 2 h + skin and ``d_min`` the
+distance of the soil particle closest to that face at the build: a ghost of a parent at
+``d_p`` is at least ``d_p + d_min`` from every soil particle, and until the next build
+(no particle moves more than skin / 2) at least ``d_p + d_min - skin``; so a ghost with
+``d_p >= reach - d_min`` never enters the kernel support 2 h of a soil particle, contributes
+to no sum, and is not made. On a lattice bed (``d_min`` = dp / 2) this drops the ghost layer
+that only ever sits in the skin shell (coarse coupled bed, dp 40 mm, h 48 mm, skin 12 mm:
+4122 -> 2652 ghosts for 2520 soil particles). Results are bit-identical with and without the
+dropped ghosts: the in-support pairs of every row, and their order, are unchanged. A ghost
 carries its parent's mass and density, the parent's velocity reflected (free-slip face: normal
 component reversed; no-slip face: all components reversed, v_g = 2 v_wall - v with v_wall = 0, and the
 shear stresses across that face kept, not mirrored, so the wall carries shear traction),
@@ -27,42 +36,68 @@ import numpy as np
 
 from rigidring._jit import njit_parallel, njit_serial, prange
 
-__all__ = ["make_ghosts", "update_ghosts", "update_sources", "update_ghost_velocities"]
+__all__ = ["make_ghosts", "face_reach", "update_ghosts", "update_sources", "update_ghost_velocities"]
 
 
 @njit_serial
-def _near_axis(xa, lo, hi, wall_lo, wall_hi, reach):
+def _near_axis(xa, lo, hi, wall_lo, wall_hi, reach_lo, reach_hi):
     """1 near a low wall, 2 near a high wall, 0 otherwise, for one axis."""
-    if wall_lo != 0 and xa - lo < reach:
+    if wall_lo != 0 and xa - lo < reach_lo:
         return 1
-    if wall_hi != 0 and hi - xa < reach:
+    if wall_hi != 0 and hi - xa < reach_hi:
         return 2
     return 0
 
 
 @njit_serial
-def _near(x, i, lo, hi, wall_lo, wall_hi, reach):
+def _near(x, i, lo, hi, wall_lo, wall_hi, reach_lo, reach_hi):
     """Per axis (a 3-tuple): 1 near a low wall, 2 near a high wall, 0 otherwise."""
-    return (_near_axis(x[i, 0], lo[0], hi[0], wall_lo[0], wall_hi[0], reach),
-            _near_axis(x[i, 1], lo[1], hi[1], wall_lo[1], wall_hi[1], reach),
-            _near_axis(x[i, 2], lo[2], hi[2], wall_lo[2], wall_hi[2], reach))
+    return (_near_axis(x[i, 0], lo[0], hi[0], wall_lo[0], wall_hi[0], reach_lo[0],
+                       reach_hi[0]),
+            _near_axis(x[i, 1], lo[1], hi[1], wall_lo[1], wall_hi[1], reach_lo[1],
+                       reach_hi[1]),
+            _near_axis(x[i, 2], lo[2], hi[2], wall_lo[2], wall_hi[2], reach_lo[2],
+                       reach_hi[2]))
+
+
+@njit_serial
+def face_reach(x, n_real, lo, hi, reach):
+    """Mirror distance (m) of each face, ``(reach_lo, reach_hi)`` (3,) each: ``reach``
+    minus the distance of the closest of the first ``n_real`` particles to that face (not
+    less than 0), so that no ghost is made that can never come within ``reach - skin`` of a
+    soil particle before the next build (see the module docstring)."""
+    d_lo = np.full(3, np.inf)
+    d_hi = np.full(3, np.inf)
+    for i in range(n_real):
+        for a in range(3):
+            d_lo[a] = min(d_lo[a], x[i, a] - lo[a])
+            d_hi[a] = min(d_hi[a], hi[a] - x[i, a])
+    reach_lo = np.empty(3)
+    reach_hi = np.empty(3)
+    for a in range(3):
+        reach_lo[a] = reach - max(min(d_lo[a], reach), 0.0)
+        reach_hi[a] = reach - max(min(d_hi[a], reach), 0.0)
+    return reach_lo, reach_hi
 
 
 @njit_serial
 def make_ghosts(x, n_real, lo, hi, wall_lo, wall_hi, reach):
     """Ghost parents (int64) and codes (int64) of the first ``n_real`` particles of ``x``,
     in parent order. ``lo``, ``hi`` (3,) m box corners; ``wall_lo``, ``wall_hi`` (3,) int 0/1
-    face present; ``reach`` (m) distance within which a face is mirrored."""
+    face present; ``reach`` (m) the neighbour search radius (2 h + skin): a face is mirrored
+    for the particles closer to it than ``reach`` minus the smallest distance of a soil
+    particle to it (:func:`face_reach`)."""
+    reach_lo, reach_hi = face_reach(x, n_real, lo, hi, reach)
     total = 0
     for i in range(n_real):
-        n0, n1, n2 = _near(x, i, lo, hi, wall_lo, wall_hi, reach)
+        n0, n1, n2 = _near(x, i, lo, hi, wall_lo, wall_hi, reach_lo, reach_hi)
         k = (2 if n0 != 0 else 1) * (2 if n1 != 0 else 1) * (2 if n2 != 0 else 1)
         total += k - 1
     parent = np.empty(total, dtype=np.int64)
     code = np.empty(total, dtype=np.int64)
     g = 0
     for i in range(n_real):
-        n0, n1, n2 = _near(x, i, lo, hi, wall_lo, wall_hi, reach)
+        n0, n1, n2 = _near(x, i, lo, hi, wall_lo, wall_hi, reach_lo, reach_hi)
         if n0 == 0 and n1 == 0 and n2 == 0:
             continue
         for mask in range(1, 8):

@@ -43,3 +43,54 @@ def test_floor_ghost_shear_sign(noslip):
         assert np.array_equal(v[1], -v[0])
     else:
         assert np.array_equal(v[1], [0.3, -0.2, -0.1])
+
+
+def _full_ghosts(x, lo, hi, wall_lo, wall_hi, reach):
+    """Every mirror image (faces, edges, corner) of every particle closer than ``reach``
+    to the faces involved: the rule before the per-face reach, in NumPy."""
+    out = {}
+    for i, p in enumerate(x):
+        near = []
+        for a in range(3):
+            if wall_lo[a] and p[a] - lo[a] < reach:
+                near.append((a, 1))
+            elif wall_hi[a] and hi[a] - p[a] < reach:
+                near.append((a, 2))
+        for mask in range(1, 1 << len(near)):
+            g = p.copy()
+            code = 0
+            for b, (a, d) in enumerate(near):
+                if mask & (1 << b):
+                    g[a] = 2.0 * (lo[a] if d == 1 else hi[a]) - p[a]
+                    code += d * 3 ** a
+            out[(i, code)] = g
+    return out
+
+
+def test_dropped_ghosts_are_never_listed():
+    """A ghost of a parent at d_p from a face is at least d_p + d_min from every soil
+    particle (d_min: the soil particle closest to that face); the per-face reach drops the
+    ghosts with d_p + d_min >= reach = 2 h + skin, which are beyond the search radius at the
+    build and, particles moving at most skin / 2 before the next one, never within the
+    support 2 h. Checked on a jittered lattice in a box with five walls: the made ghosts are
+    a subset of the full rule's, every dropped one is farther than ``reach`` from all soil
+    particles (so in no neighbour row), and on the lattice about a third is dropped."""
+    rng = np.random.default_rng(3)
+    dp = 0.04
+    reach = 2 * 1.2 * dp + 0.3 * dp
+    g1 = (np.arange(12) + 0.5) * dp
+    gx, gy, gz = np.meshgrid(g1[:10], g1[:8], g1[:6], indexing="ij")
+    x = np.column_stack([gx.ravel(), gy.ravel(), gz.ravel()])
+    x += rng.uniform(-0.1, 0.1, x.shape) * dp
+    lo = np.zeros(3)
+    hi = np.array([10 * dp, 8 * dp, 1.0])
+    wall_lo = np.array([1, 1, 1], dtype=np.int64)
+    wall_hi = np.array([1, 1, 0], dtype=np.int64)
+    parent, code = kb.make_ghosts(x, x.shape[0], lo, hi, wall_lo, wall_hi, reach)
+    full = _full_ghosts(x, lo, hi, wall_lo, wall_hi, reach)
+    made = set(zip(parent.tolist(), code.tolist()))
+    assert made <= set(full)
+    dropped = [g for key, g in full.items() if key not in made]
+    assert 0.25 * len(full) < len(dropped) < 0.5 * len(full)
+    d = np.sqrt(((np.array(dropped)[:, None, :] - x[None, :, :]) ** 2).sum(-1)).min(axis=1)
+    assert d.min() >= reach
