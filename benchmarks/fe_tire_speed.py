@@ -24,6 +24,14 @@ default tire and the one-point one.
 The per-mesh figures use ``hlfs_tire``'s default integration (or ``--integration``); when it
 is not ``one_point``, the one-point tire's figures are added under ``by_mesh[m]["one_point"]``.
 
+``--ablate`` profiles the fused step itself: the step with each kind of work's partition
+emptied in turn (one-point and selective hexahedra, membranes, pressure, contact, nodes), the
+cost of a kind being the difference (the ``--profile`` figures time the reference path's
+separate kernels, e.g. a ground contact that allocates and scatters, which the fused step
+does not). ``--thread-probe`` runs a pure-compute loop on
+1 and 2 threads: a throughput ratio near 2 means two cores, near 1-1.3 two hyperthreads of
+one core (idle machine only).
+
 ``--baseline TREE`` measures before/after ratios in one run: ``TREE`` holds the packages of
 another revision (``git archive <rev> fe_backend rigidring identify | tar -x -C TREE``);
 child processes alternate between it and this tree ``--rounds`` times, at 1 and 2 threads,
@@ -42,6 +50,7 @@ one-point element, and the hexahedron kernel's cost per element, selective over 
     NUMBA_NUM_THREADS=2 python benchmarks/fe_tire_speed.py [--steps 300] [--vertical]
         [--rigid-set | --rigid-set-only] [--rules | --rules-only] [--meshes coarse standard]
         [--profile] [--integration lugs] [--baseline TREE [--rounds 3] [--baseline-only]]
+        [--ablate] [--thread-probe]
         [--omp-wait-policy passive|active]
 """
 
@@ -230,6 +239,99 @@ def profile_step(tire, repeats: int = 20, rounds: int = 7) -> dict:
             "hexahedron_ns_per_element": {
                 "one_point": 1e3 * us["hexahedra_one_point"] / max(h.one_point.size, 1),
                 "selective": 1e3 * us["hexahedra_selective"] / max(h.selective.size, 1)}}
+
+
+#: Rows of the fused step's partition table ``ExplicitSolver._part_b`` per kind of work.
+_PART_ROWS = {"one_point": (0,), "selective": (5,), "membranes": (1,), "pressure": (2,),
+              "contact": (3,), "nodes": (4,)}
+
+
+def ablation_profile(tire, threads: int, steps: int = 100, rounds: int = 5) -> dict:
+    """Cost of each kind of work inside the fused step itself (not the reference path's
+    separate kernels): CPU and wall microseconds per step of the whole fused step, and of
+    the same step with one kind's partition emptied (one-point hexahedra, selective ones,
+    membranes, pressure faces, contact slots, the node phase), or all of them (``empty``:
+    the parallel-region launches, barriers and the serial part). Variants alternate
+    ``rounds`` times from the same state (restored before each), the fastest of each is
+    kept; a kind's cost is the full step less the step without it (on a loaded machine the
+    differences carry its noise: repeat and compare)."""
+    from fe_backend._jit import get_threads, set_threads
+
+    saved = get_threads()
+    set_threads(threads)
+    try:
+        s = _solver(tire, threads)
+        s.run(40 * s.dt)
+        x0, v0 = s.x.copy(), s.v.copy()
+        full = s._part_b.copy()
+        variants = {"full": ()} | {f"no_{k}": r for k, r in _PART_ROWS.items()}
+        variants["empty"] = tuple(r for rr in _PART_ROWS.values() for r in rr)
+        best = {k: [float("inf"), float("inf")] for k in variants}
+        for _ in range(rounds):
+            for k, rows in variants.items():
+                s._part_b[:] = full
+                for r in rows:
+                    s._part_b[r] = 0
+                s.x[:] = x0
+                s.v[:] = v0
+                s._advance(5, float("inf"))
+                c0, w0 = time.process_time(), time.perf_counter()
+                s._advance(steps, float("inf"))
+                best[k][0] = min(best[k][0], 1e6 * (time.process_time() - c0) / steps)
+                best[k][1] = min(best[k][1], 1e6 * (time.perf_counter() - w0) / steps)
+        s._part_b[:] = full
+    finally:
+        set_threads(saved)
+    f_cpu, f_wall = best["full"]
+    cost = {k[3:]: f_cpu - v[0] for k, v in best.items() if k.startswith("no_")}
+    return {"threads": threads, "full_cpu_us": f_cpu, "full_wall_us": f_wall,
+            "cost_cpu_us": cost, "share_cpu": {k: v / f_cpu for k, v in cost.items()},
+            "empty_cpu_us": best["empty"][0], "empty_wall_us": best["empty"][1],
+            "counts": {"one_point": int(tire.hexes.one_point.size),
+                       "selective": int(tire.hexes.selective.size),
+                       "membranes": int(tire.membranes.n_elements),
+                       "pressure_faces": int(tire.pressure_faces.conn.shape[0]),
+                       "contact_slots": int(full[3, -1]), "nodes": int(tire.mesh.n_nodes)}}
+
+
+def thread_probe(iters: int = 100_000_000, repeats: int = 2) -> dict:
+    """Are the two CPUs two cores or two hyperthreads of one? Two independent pure-compute
+    items (four dependent multiply-add chains each, no memory traffic) on one and on two
+    threads: two cores run them ~2x faster on two threads, two hyperthreads of one core
+    ~1.0-1.3x (they share the core's floating-point units). Meaningful on an idle machine
+    only (``load_average_1min`` is reported)."""
+    import numba
+
+    @numba.njit(parallel=True, cache=False)
+    def work(n_items, n, out):
+        for q in numba.prange(n_items):
+            a = 1.0 + q * 1e-9
+            b = 0.5
+            c = 0.25
+            d = 0.125
+            for _ in range(n):
+                a = a * 0.9999999 + 1e-7
+                b = b * 0.9999998 + 2e-7
+                c = c * 0.9999997 + 3e-7
+                d = d * 0.9999996 + 4e-7
+            out[q] = a + b + c + d
+
+    out = np.zeros(2)
+    work(2, 10, out)
+    saved = numba.get_num_threads()
+    best = {}
+    try:
+        for _ in range(repeats):
+            for th in sorted({1, min(2, saved)}):
+                numba.set_num_threads(th)
+                t0 = time.perf_counter()
+                work(2, iters, out)
+                best[th] = min(best.get(th, float("inf")), time.perf_counter() - t0)
+    finally:
+        numba.set_num_threads(saved)
+    return {"wall_s_by_threads": best,
+            "throughput_2_over_1": best[1] / best.get(2, best[1]),
+            "load_average_1min": os.getloadavg()[0]}
 
 
 def step_cost(mesh: str, integration: str | None, steps: int, threads: int) -> dict:
@@ -430,6 +532,12 @@ def main() -> None:
                          "revision), alternating child runs in one run")
     ap.add_argument("--baseline-only", action="store_true",
                     help="only the --baseline comparison (no per-mesh figures)")
+    ap.add_argument("--ablate", action="store_true",
+                    help="only the fused-step profile by emptying each kind of work's "
+                         "partition (coarse, --integration), on 1 and 2 threads")
+    ap.add_argument("--thread-probe", action="store_true",
+                    help="only the two-thread pure-compute probe (two cores or two "
+                         "hyperthreads?); run it on an idle machine")
     ap.add_argument("--rounds", type=int, default=3,
                     help="alternations of --baseline (default 3)")
     ap.add_argument("--step-cost-child", metavar="MESH", default=None,
@@ -453,6 +561,18 @@ def main() -> None:
         print(json.dumps({"rules": rule_costs(args.steps, min(2, max_threads)),
                           "omp_wait_policy": os.environ.get("OMP_WAIT_POLICY"),
                           "load_average_1min": [load0, os.getloadavg()[0]]}, indent=2))
+        return
+    if args.thread_probe:
+        print(json.dumps({"thread_probe": thread_probe()}, indent=2))
+        return
+    if args.ablate:
+        tire = (hlfs_tire("coarse") if args.integration is None
+                else hlfs_tire("coarse", integration=args.integration))
+        print(json.dumps({"integration": tire.integration, "ablation": [
+            ablation_profile(tire, th, rounds=args.rounds)
+            for th in sorted({1, min(2, max_threads)})],
+            "omp_wait_policy": os.environ.get("OMP_WAIT_POLICY"),
+            "load_average_1min": [load0, os.getloadavg()[0]]}, indent=2))
         return
     if args.baseline_only:
         if not args.baseline:
