@@ -299,7 +299,9 @@ def thread_probe(iters: int = 100_000_000, repeats: int = 2) -> dict:
     items (four dependent multiply-add chains each, no memory traffic) on one and on two
     threads: two cores run them ~2x faster on two threads, two hyperthreads of one core
     ~1.0-1.3x (they share the core's floating-point units). Meaningful on an idle machine
-    only (``load_average_1min`` is reported)."""
+    only (``load_average_1min`` is reported). On a loaded one, ``cpu_2_over_1`` (CPU
+    seconds for the same work on 2 threads over 1) hints: ~1 when the threads do not slow
+    each other (two cores), above 1 when they share a core's units."""
     import numba
 
     @numba.njit(parallel=True, cache=False)
@@ -320,17 +322,20 @@ def thread_probe(iters: int = 100_000_000, repeats: int = 2) -> dict:
     work(2, 10, out)
     saved = numba.get_num_threads()
     best = {}
+    cpu = {}
     try:
         for _ in range(repeats):
             for th in sorted({1, min(2, saved)}):
                 numba.set_num_threads(th)
-                t0 = time.perf_counter()
+                t0, c0 = time.perf_counter(), time.process_time()
                 work(2, iters, out)
                 best[th] = min(best.get(th, float("inf")), time.perf_counter() - t0)
+                cpu[th] = min(cpu.get(th, float("inf")), time.process_time() - c0)
     finally:
         numba.set_num_threads(saved)
-    return {"wall_s_by_threads": best,
+    return {"wall_s_by_threads": best, "cpu_s_by_threads": cpu,
             "throughput_2_over_1": best[1] / best.get(2, best[1]),
+            "cpu_2_over_1": cpu.get(2, cpu[1]) / cpu[1],
             "load_average_1min": os.getloadavg()[0]}
 
 
