@@ -29,7 +29,8 @@ the stores of earlier campaigns (``DIR/store/events.jsonl``, or a store folder i
 each task of the requested campaign its time: the time measured for the same test kind at the
 same load and pressure if there is one, else the mean of that kind's measurements (listed in
 ``basis``); ``--task-seconds KIND=SECONDS`` gives or overrides a kind's time (e.g. a coupled
-test measured outside a campaign). The wall time is the makespan of the runner's schedule
+test measured outside a campaign); ``--task-scale KIND=FACTOR`` multiplies a kind's measured
+times (e.g. the measured CPU ratio of a shorter bed for that test to the stored run). The wall time is the makespan of the runner's schedule
 replayed on ``--jobs`` workers (tasks taken in the runner's submission order, each by the
 first free worker, as the process pool does) plus ``--post-s``: identification and report, and
 a stale Numba cache's compilation if the measured tasks ran on a warm one::
@@ -96,8 +97,12 @@ def schedule_makespan(seconds, jobs: int) -> float:
     return max(free)
 
 
-def estimate(campaign, measured: list, overrides: dict, jobs: int, post_s: float) -> dict:
-    """Estimated task times and wall time of ``campaign`` (see the module docstring)."""
+def estimate(campaign, measured: list, overrides: dict, jobs: int, post_s: float,
+             scales: dict | None = None) -> dict:
+    """Estimated task times and wall time of ``campaign`` (see the module docstring);
+    ``scales`` ({kind: factor}) multiplies the measured (not the overridden) times of a kind,
+    e.g. the measured ratio of a cheaper setting of that test to the one in the store."""
+    scales = scales or {}
     exact, by_kind = {}, {}
     for kind, load, pres, sec in measured:
         exact.setdefault((kind, load, pres), []).append(sec)
@@ -116,6 +121,8 @@ def estimate(campaign, measured: list, overrides: dict, jobs: int, post_s: float
         else:
             missing.append(t.kind)
             continue
+        if t.kind in scales and t.kind not in overrides:
+            sec, how = sec * scales[t.kind], f"{how} x {scales[t.kind]:g} (--task-scale)"
         basis.setdefault(t.kind, set()).add(how)
         rows.append((t.kind, sec, _backend(t.inputs["simulate"])))
     backends, kinds = {}, {}
@@ -149,6 +156,9 @@ def main(argv=None) -> dict:
                     "store) folders")
     ap.add_argument("--task-seconds", nargs="+", default=[], metavar="KIND=SECONDS",
                     help="with --estimate-from: compute time (s) of one task of KIND")
+    ap.add_argument("--task-scale", nargs="+", default=[], metavar="KIND=FACTOR",
+                    help="with --estimate-from: multiply the measured times of KIND by FACTOR "
+                    "(1), e.g. the measured CPU ratio of a shorter bed to the stored run's")
     ap.add_argument("--clock", choices=("wall", "cpu"), default="wall",
                     help="with --estimate-from: the measured wall time per task (default) or "
                     "its CPU time (cpu_seconds, the time alone on one thread on a shared "
@@ -172,13 +182,15 @@ def main(argv=None) -> dict:
     from rigidring.store import Store
 
     if args.estimate_from:
-        over = {}
-        for item in args.task_seconds:
-            kind, _, sec = item.partition("=")
-            try:
-                over[kind] = float(sec)
-            except ValueError:
-                ap.error(f"--task-seconds: expected KIND=SECONDS, got {item!r}")
+        over, scales = {}, {}
+        for flag, items, into in (("--task-seconds", args.task_seconds, over),
+                                  ("--task-scale", args.task_scale, scales)):
+            for item in items:
+                kind, _, sec = item.partition("=")
+                try:
+                    into[kind] = float(sec)
+                except ValueError:
+                    ap.error(f"{flag}: expected KIND=NUMBER, got {item!r}")
         with tempfile.TemporaryDirectory(prefix="rigidring-estimate-") as tmp:
             c = Campaign("hlfs", args.soil, args.preset, Path(tmp) / "campaign",
                          loads_N=[x * 1e3 for x in args.loads_kN],
@@ -188,7 +200,7 @@ def main(argv=None) -> dict:
                    "from": [str(d) for d in args.estimate_from],
                    "clock": args.clock,
                    **estimate(c, _measured(args.estimate_from, args.clock), over,
-                              args.jobs or os.cpu_count() or 1, args.post_s),
+                              args.jobs or os.cpu_count() or 1, args.post_s, scales),
                    "loadavg_1_5_15": list(os.getloadavg())}
         print(json.dumps(res, indent=2))
         return res
