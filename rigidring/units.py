@@ -104,6 +104,7 @@ UNITS: tuple[Unit, ...] = (
     _u("N_per_m_n1", 1.0, "N_per_m_n1", "N/m^(n+1)"),
     _u("N_per_m_n2", 1.0, "N_per_m_n2", "N/m^(n+2)"),
     _u("rad_per_s2", 1.0, "rad_per_s2", "rad/s^2", "rad/s2"),
+    _u("m2", 1.0, "m2", "m^2", "m2"),
 )
 
 _BY_TOKEN = {u.token: u for u in UNITS}

@@ -238,6 +238,17 @@ class SoilTireCoupling:
         e["dissipated_J"] = -e["work_on_tire_J"] - e["work_on_soil_J"] - e["stored_J"]
         self.impulse[:] = 0.0
 
+    def soil_contact_forces(self):
+        """The particles the tire pushed in the soil's last step and the mean contact force
+        on each over that step: ``(x (k, 3) m, force (k, 3) N)``, force on the soil (the
+        tire's load is minus their sum). Empty before the first soil step."""
+        imp = getattr(self, "_rows_imp", None)
+        s = self.soil
+        if imp is None or imp.shape[0] != s.n:
+            return np.zeros((0, 3)), np.zeros((0, 3))
+        sel = np.any(imp != 0.0, axis=1)
+        return s.x[: s.n][sel].copy(), imp[sel] / s.dt
+
     def pending_impulse(self) -> np.ndarray:
         """Impulse (N s) accumulated for the soil's next step, not yet applied (3,)."""
         return self.impulse.sum(axis=0)

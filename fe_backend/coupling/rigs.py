@@ -45,7 +45,8 @@ from .bed import BED_PRESETS, BedSpec, SoilBed, cached_bed
 from .session import SoilTireSession, forces_from_impulse
 
 __all__ = ["SoilSinkageRig", "RollingResistanceRig", "StressAtDepthRig", "soil_card",
-           "MEASURED_FRICTION_DEG"]
+           "MEASURED_FRICTION_DEG", "froehlich_stress", "froehlich_rectangle",
+           "contact_footprint"]
 
 #: Mohr-Coulomb friction angles (deg) used with the study's cards (which do not hold one):
 #: clayey loam measured 30.51 (soil_calibration_targets.csv), LETE sand 31.1 (published)
@@ -82,6 +83,73 @@ def soil_card(name: str, friction_angle_deg: float | None = None):
            else float(friction_angle_deg))
     card = cards[name].to_soil_card(math.radians(phi), negative_poisson="keep_bulk")
     return card, f"study card, keep_bulk, phi {phi:g} deg (not calibrated)"
+
+
+def froehlich_stress(points_m, load_points_m, loads_N, nu: float = 3.0) -> np.ndarray:
+    """Vertical stress (Pa, compression positive) at ``points_m`` (n, 3) under vertical point
+    loads ``loads_N`` (k,) (N, pushing down) applied at ``load_points_m`` (k, 3) on a
+    half-space, with Froehlich's concentration factor ``nu``:
+
+        sigma_z = sum_i nu F_i dz_i^nu / (2 pi R_i^(nu + 2))
+
+    ``dz_i`` the depth of the point below load i (a load not above the point adds nothing),
+    ``R_i`` their distance. ``nu = 3`` is Boussinesq's linear-elastic solution; Froehlich's
+    larger values (4 firm, 5-6 soft and wet agricultural soils, Soehne 1958) concentrate the
+    stress under the load.
+
+    References
+    ----------
+    Boussinesq, J. (1885). Application des potentiels a l'etude de l'equilibre et du
+    mouvement des solides elastiques. Gauthier-Villars, Paris.
+    Froehlich, O.K. (1934). Druckverteilung im Baugrunde. Springer, Wien.
+    Soehne, W. (1958). Fundamentals of pressure distribution and soil compaction under
+    tractor tires. Agricultural Engineering 39, 276-281, 290.
+    """
+    p = np.atleast_2d(np.asarray(points_m, dtype=float))
+    q = np.atleast_2d(np.asarray(load_points_m, dtype=float))
+    f = np.asarray(loads_N, dtype=float).ravel()
+    if q.shape[0] == 0:
+        return np.zeros(p.shape[0])
+    dz = q[None, :, 2] - p[:, None, 2]
+    r = np.sqrt(np.sum((q[None, :, :] - p[:, None, :]) ** 2, axis=-1))
+    below = dz > 0
+    term = np.where(below, nu * f[None, :] * np.where(below, dz, 0.0) ** nu
+                    / (2.0 * math.pi * np.where(below, r, 1.0) ** (nu + 2.0)), 0.0)
+    return term.sum(axis=1)
+
+
+def froehlich_rectangle(depth_m: float, load_N: float, length_m: float, width_m: float,
+                        nu: float = 3.0, n: int = 64) -> float:
+    """Vertical stress (Pa) at ``depth_m`` under the centre of a rectangle ``length_m`` x
+    ``width_m`` carrying ``load_N`` uniformly (Froehlich's point solution of
+    :func:`froehlich_stress` integrated by the midpoint rule on ``n`` x ``n`` cells)."""
+    gx = (np.arange(n) + 0.5) / n * length_m - 0.5 * length_m
+    gy = (np.arange(n) + 0.5) / n * width_m - 0.5 * width_m
+    xx, yy = np.meshgrid(gx, gy, indexing="ij")
+    pts = np.column_stack([xx.ravel(), yy.ravel(), np.zeros(xx.size)])
+    return float(froehlich_stress([[0.0, 0.0, -depth_m]], pts,
+                                  np.full(xx.size, load_N / xx.size), nu)[0])
+
+
+def contact_footprint(x_m, force_N, spacing_m: float) -> dict:
+    """Size of the loaded patch from the soil particles' contact forces (force on the soil,
+    (k, 3) N, at ``x_m`` (k, 3) m): ``load_N`` (downward sum), ``length_m`` and
+    ``width_m`` (x and y extent of the uniform rectangle with the same second moments of the
+    vertical load: sqrt(12 var)), ``area_m2`` (lattice columns dp x dp holding a loaded
+    particle), ``mean_pressure_Pa`` (load / area) and ``centroid_x_m``."""
+    x = np.asarray(x_m, dtype=float)
+    w = np.clip(-np.asarray(force_N, dtype=float)[:, 2], 0.0, None) if len(x) else np.zeros(0)
+    load = float(w.sum())
+    if load <= 0:
+        return {"load_N": 0.0, "length_m": 0.0, "width_m": 0.0, "area_m2": 0.0,
+                "mean_pressure_Pa": 0.0, "centroid_x_m": float("nan")}
+    c = (w[:, None] * x).sum(axis=0) / load
+    var = (w[:, None] * (x - c) ** 2).sum(axis=0) / load
+    cells = np.unique(np.floor(x[w > 0, :2] / spacing_m).astype(np.int64), axis=0)
+    area = cells.shape[0] * spacing_m ** 2
+    return {"load_N": load, "length_m": float(math.sqrt(12.0 * var[0])),
+            "width_m": float(math.sqrt(12.0 * var[1])), "area_m2": float(area),
+            "mean_pressure_Pa": load / area, "centroid_x_m": float(c[0])}
 
 
 def _bed_spec(bed) -> BedSpec:
@@ -408,30 +476,69 @@ class StressAtDepthRig(_CoupledRig):
         ses = self._session(tire, bed, x_start_m=self.x_start_m)
         state = {}
 
+        def rows(k):
+            soil = ses.soil
+            n = soil.n
+            if state.get("step") != soil.steps:
+                pos = np.empty(int(soil.ids.max()) + 1, dtype=np.int64)
+                pos[soil.ids[:n]] = np.arange(n)
+                xc, fc = ses.coupling.soil_contact_forces()
+                state.update(pos=pos, step=soil.steps, xc=xc, fzc=np.clip(-fc[:, 2], 0, None),
+                             foot=contact_footprint(xc, fc, dp))
+            return state["pos"][probes_ids[k]]
+
         def reader(k):
             def f(sv):
-                soil = ses.soil
-                n = soil.n
-                if state.get("step") != soil.steps:
-                    pos = np.empty(int(soil.ids.max()) + 1, dtype=np.int64)
-                    pos[soil.ids[:n]] = np.arange(n)
-                    state["pos"], state["step"] = pos, soil.steps
-                rows = state["pos"][probes_ids[k]]
-                return float(-soil.sigma[rows, 2].mean())
+                return float(-ses.soil.sigma[rows(k), 2].mean())
+            return f
+
+        def closed_form(k):
+            # Boussinesq's half-space stress of the contact forces of the last soil step,
+            # at the probe's particles, averaged like the probe
+            def f(sv):
+                r = rows(k)
+                return float(froehlich_stress(ses.soil.x[r], state["xc"], state["fzc"]).mean())
+            return f
+
+        def foot(key):
+            def f(sv):
+                rows(0)
+                return float(state["foot"][key])
             return f
 
         names = [f"stress_{1000 * d:.0f}mm_Pa" for d in self.depths_m]
+        closed = [f"boussinesq_{1000 * d:.0f}mm_Pa" for d in self.depths_m]
         extra = {n: reader(k) for k, n in enumerate(names)}
+        extra.update({n: closed_form(k) for k, n in enumerate(closed)})
+        feet = {"contact_load_N": "load_N", "contact_length_m": "length_m",
+                "contact_width_m": "width_m", "contact_area_m2": "area_m2"}
+        extra.update({n: foot(key) for n, key in feet.items()})
         _, t_roll, h, fx, fz = _lower_and_roll(self, ses, self.load_N, distance, probes=extra)
-        peaks, peaks_total = {}, {}
-        for d, n, s0 in zip(self.depths_m, names, baseline):
+        peaks, peaks_total, peaks_closed = {}, {}, {}
+        for d, n, c, s0 in zip(self.depths_m, names, closed, baseline):
             peaks[f"{d:g}"] = float(h[n].max() - s0)
             peaks_total[f"{d:g}"] = float(h[n].max())
+            peaks_closed[f"{d:g}"] = float(h[c].max())
+        # the contact patch while the wheel is within 0.15 m of the probe
+        near = np.abs(h["wheel_x_m"] - (x_probe - self.x_start_m)) <= 0.15
+        if not near.any():
+            near = np.ones(h["wheel_x_m"].size, dtype=bool)
+        patch = {k: float(np.median(h[n][near])) for n, k in feet.items()}
+        patch["mean_pressure_Pa"] = (patch["load_N"] / patch["area_m2"]
+                                     if patch["area_m2"] > 0 else float("nan"))
+        rect = {}
+        if patch["length_m"] > 0 and patch["width_m"] > 0:
+            rect = {f"nu_{nu:g}": {f"{d:g}": froehlich_rectangle(d, self.load_N,
+                                                                  patch["length_m"],
+                                                                  patch["width_m"], nu)
+                                   for d in self.depths_m} for nu in (3.0, 4.0, 5.0)}
         bed_out = ses.final_bed({"rig": "StressAtDepthRig"})
         run = {"wall_s": time.perf_counter() - wall, "card_source": source,
                "peak_stress_increment_Pa": peaks, "peak_stress_total_Pa": peaks_total,
                "stress_before_tire_Pa": dict(zip((f"{d:g}" for d in self.depths_m),
                                                  baseline)),
+               "boussinesq_of_contact_forces_peak_Pa": peaks_closed,
+               "contact_patch_at_probe": patch, "froehlich_rectangle_Pa": rect,
                "probe_x_m": x_probe, "probe_particles_1": [int(len(i)) for i in probes_ids],
                "energy_balance_error_1": ses.energy_balance_error(),
                "coupling_energy_J": dict(ses.coupling.energy),
@@ -444,10 +551,20 @@ class StressAtDepthRig(_CoupledRig):
         desc = {"t_s": "time from the start of the roll",
                 "wheel_x_m": "wheel centre travel from its start",
                 "fx_N": "longitudinal soil force on the tire", "fz_N": "vertical soil force"}
-        for d, n in zip(self.depths_m, names):
+        for d, n, c in zip(self.depths_m, names, closed):
             data[n] = h[n]
             desc[n] = (f"mean vertical stress (compression positive) of the particles in the "
                        f"{self.probe_size_m * 1000:.0f} mm probe at {d * 1000:.0f} mm depth")
+            data[c] = h[c]
+            desc[c] = (f"Boussinesq half-space stress of the soil contact forces of the last "
+                       f"soil step at the {d * 1000:.0f} mm probe's particles (their mean)")
+        for n in feet:
+            data[n] = h[n]
+        desc.update({"contact_load_N": "vertical contact force on the soil",
+                     "contact_length_m": "uniform-equivalent contact length (x), "
+                                         "sqrt(12 var) of the load",
+                     "contact_width_m": "uniform-equivalent contact width (y)",
+                     "contact_area_m2": "lattice columns (dp x dp) holding a loaded particle"})
         rec = Record.from_columns("soil_stress_at_depth", data, condition=cond,
                                   rig=_jsonable({**rig, "depths_m": list(self.depths_m),
                                                  "probe_x_m": x_probe}),

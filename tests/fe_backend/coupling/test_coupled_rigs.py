@@ -84,7 +84,10 @@ def test_rolling_two_passes(rolling, tmp_path):
 def test_stress_rig(tiny_tire, cache, tmp_path):
     """Before the tire touches the soil the probes read the geostatic stress rho g d (within
     25 % on this coarse bed: a probe is a few particles one spacing thick); the tire-induced
-    peak is positive and larger at the shallower probe (the load spreads with depth)."""
+    peak is positive and larger at the shallower probe (the load spreads with depth), and so
+    is Boussinesq's half-space stress of the measured contact forces; the contact patch read
+    from the soil's side carries the force the tire feels (same mean over the roll) over a
+    patch narrower than the tire and shorter than its loaded arc."""
     bed = BedSpec(0.7, 0.32, 0.24, 0.04, settle_s=0.03)
     out = StressAtDepthRig(bed=bed, load_N=800.0, depths_m=(0.06, 0.14), x_start_m=0.25,
                            ramp_s=0.02, press_speed_m_per_s=0.5, cache_dir=cache,
@@ -96,4 +99,16 @@ def test_stress_rig(tiny_tire, cache, tmp_path):
     assert before["0.06"] == pytest.approx(rho_g * 0.06, rel=0.25)
     peaks = out["peak_stress_Pa"]
     assert peaks["0.06"] > peaks["0.14"] > 0.0
-    assert set(rec.columns) >= {"t", "wheel_x", "fz", "stress_60mm", "stress_140mm"}
+    assert set(rec.columns) >= {"t", "wheel_x", "fz", "stress_60mm", "stress_140mm",
+                                "boussinesq_60mm", "boussinesq_140mm", "contact_load",
+                                "contact_length", "contact_width", "contact_area"}
+    # the patch is read from the soil side: its load is the soil force on the tire (action
+    # and reaction of one contact), so over the roll their means agree
+    c = rec.columns
+    patch = out["run"]["contact_patch_at_probe"]
+    print("stress rig:", peaks, out["run"]["boussinesq_of_contact_forces_peak_Pa"], patch,
+          c["contact_load"].mean(), c["fz"].mean())
+    assert c["contact_load"].mean() == pytest.approx(c["fz"].mean(), rel=0.05)
+    assert 0.0 < patch["width_m"] < 0.25 and 0.0 < patch["length_m"] < 0.4
+    closed = out["run"]["boussinesq_of_contact_forces_peak_Pa"]
+    assert closed["0.06"] > closed["0.14"] > 0.0
