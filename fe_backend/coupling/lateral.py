@@ -54,7 +54,7 @@ from ..tire.solver import smooth_ramp
 from .rigs import _CoupledRig, _jsonable, _positive
 from .session import forces_from_impulse
 
-__all__ = ["LateralOnSoilRig", "lateral_soil_vs_rigid", "rigid_ground_lateral"]
+__all__ = ["LateralOnSoilRig", "lateral_soil_vs_rigid", "rigid_ground_lateral", "rigid_ground_rig"]
 
 
 @dataclass
@@ -271,9 +271,28 @@ def _release_summary(cols: dict, mass_kg: float, k_l_rigid) -> dict:
             "notes": list(r.notes)}
 
 
+def rigid_ground_rig(rig: LateralOnSoilRig, threads: int | None = 1):
+    """The rigid-ground lateral rig (:class:`fe_backend.rigs.LateralStiffnessRig`) with the
+    soil rig's settings: pressure, loads, ramp, hold, release, speeds, inflation phases, mass
+    scaling, ``control``, and Coulomb friction ``tan(rig.friction_angle_deg)`` (the
+    soil-rubber one)."""
+    from ..rigs.lateral import LateralStiffnessRig
+
+    return LateralStiffnessRig(
+        pressure_Pa=rig.pressure_Pa, load_N=rig.load_N, lateral_force_N=rig.lateral_force_N,
+        ramp_s=rig.ramp_s, hold_s=rig.hold_s, release_s=max(rig.release_s, 1e-9),
+        friction_1=math.tan(math.radians(rig.friction_angle_deg)),
+        target_dt_s=rig.target_dt_s, threads=threads, output_interval_s=rig.output_interval_s,
+        control=rig.control, speed_m_per_s=rig.speed_m_per_s, blend_s=rig.blend_s,
+        press_speed_m_per_s=rig.press_speed_m_per_s, inflation_s=rig.inflation_s,
+        settle_s=rig.settle_s, max_s=rig.max_s)
+
+
 def rigid_ground_lateral(tire, rig: LateralOnSoilRig, threads: int | None = 1,
                          damped_rest_s: float = 0.1, rest_alpha_per_s: float = 150.0) -> dict:
-    """The soil rig's procedure on flat rigid ground: inflate, press to ``rig.load_N``, load
+    """The soil rig's procedure on flat rigid ground: inflate and press to ``rig.load_N`` as
+    the rigid-ground rigs do (:func:`fe_backend.rigs._ground.pressed_session` on
+    :func:`rigid_ground_rig`), load
     control of the vertical dof (as the soil rig's default), a rest of ``damped_rest_s``
     (s) with mass-proportional damping ``rest_alpha_per_s`` (1/s) on all nodes (freed under
     the load, the wheel bounces on the tire at about 10 Hz, barely damped: undamped it is
@@ -286,15 +305,10 @@ def rigid_ground_lateral(tire, rig: LateralOnSoilRig, threads: int | None = 1,
     "displacement_hold_m", "ground_fz_hold_N", "energy_balance_error_1", "wall_s"}``."""
     from identify.slopes import ols_line
 
-    from ..rigs._ground import GroundSession, steady_hold
+    from ..rigs._ground import pressed_session, steady_hold
 
     wall = time.perf_counter()
-    sess = GroundSession(tire, rig.pressure_Pa,
-                         friction=math.tan(math.radians(rig.friction_angle_deg)),
-                         inflation_s=rig.inflation_s, settle_s=rig.settle_s,
-                         target_dt_s=rig.target_dt_s, threads=threads)
-    sess.inflate()
-    sess.press(rig.load_N, speed_m_per_s=rig.press_speed_m_per_s)
+    sess = pressed_session(rigid_ground_rig(rig, threads), tire)
     sess.to_load_control(rig.load_N)
     s = sess.solver
     alpha = s.alpha.copy()
@@ -341,18 +355,9 @@ def lateral_soil_vs_rigid(tire, rig: LateralOnSoilRig | None = None, bed=None,
     """
     from dataclasses import replace
 
-    from ..rigs.lateral import LateralStiffnessRig
-
     rig = rig or LateralOnSoilRig()
     rigid = rigid_ground_lateral(tire, rig, threads)
-    held = LateralStiffnessRig(
-        pressure_Pa=rig.pressure_Pa, load_N=rig.load_N, lateral_force_N=rig.lateral_force_N,
-        ramp_s=rig.ramp_s, hold_s=rig.hold_s, release_s=max(rig.release_s, 1e-9),
-        friction_1=math.tan(math.radians(rig.friction_angle_deg)),
-        target_dt_s=rig.target_dt_s, threads=threads, output_interval_s=rig.output_interval_s,
-        control=rig.control, speed_m_per_s=rig.speed_m_per_s, blend_s=rig.blend_s,
-        press_speed_m_per_s=rig.press_speed_m_per_s, inflation_s=rig.inflation_s,
-        settle_s=rig.settle_s, max_s=rig.max_s).run(tire)
+    held = rigid_ground_rig(rig, threads).run(tire)
     k_rigid = float(rigid["k_l_N_per_m"])
     soil = replace(rig, k_l_rigid_N_per_m=k_rigid if k_rigid > 0 else None).run(tire, bed)
     k_soil = float(soil["k_l_tot_soil_N_per_m"])
