@@ -19,7 +19,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from fe_backend.tire.calibrate import (CheapSettings, calibrate, card_change_table,
+from fe_backend.tire.calibrate import (RigSettings, calibrate, card_change_table,
                                        write_calibrated)
 from fe_backend.tire.model import calibrated_set
 from rigidring.errors import DataFileError
@@ -39,7 +39,7 @@ def main(argv=None) -> int:
         start = dict(calibrated_set().get("start", {}))
     except DataFileError:
         start = {}
-    res = calibrate(start=start or None, settings=CheapSettings(mesh=args.mesh),
+    res = calibrate(start=start or None, settings=RigSettings(mesh=args.mesh),
                     max_evaluations=args.max_evaluations, cache_dir=args.cache_dir,
                     log=lambda m: print(m, file=sys.stderr, flush=True))
     print(f"{'quantity':8s} {'model N/mm':>11s} {'measured':>9s} {'error':>7s}")

@@ -18,8 +18,11 @@ Cases and what is measured (conditions from ``hlfs_tire_validation_measured.csv`
 
 =========================== ==================================================================
 vertical_stiffness          ramp load to ``vertical_load_N`` at 103 kPa on rigid ground,
-                            k_tot = OLS slope of ground force on rim deflection over 20-100 %
-                            of the load (:class:`~fe_backend.rigs.VerticalStiffnessRig`)
+                            k_tot = the load over the rim deflection at which it is reached
+                            (the study's Eq. 6-1, a secant; :class:`~fe_backend.rigs.
+                            VerticalStiffnessRig`, :func:`~fe_backend.tire.calibrate.
+                            vertical_result`); the slope over 20-100 % of the load and below
+                            2 kN are details (the FE curve is progressive)
 lateral_stiffness           193 kPa, 5895 N, 400 N lateral, displacement control, k_l = steady
                             hold force / held displacement (:class:`~fe_backend.rigs.
                             LateralStiffnessRig`)
@@ -77,7 +80,7 @@ __all__ = ["ValidationSettings", "PRESETS", "CASES", "provenance", "run_validati
 
 #: version of the case definitions and result extraction in this module (part of every store
 #: key; this file is left out of the code fingerprint, so bump it when a result would change)
-VERSION = 2
+VERSION = 3  # 3: vertical k_tot is the Eq. 6-1 secant at the applied load
 
 #: where the committed result file lives
 DEFAULT_OUTPUT = Path(__file__).parent / "data" / "validation_simulated.json"
@@ -376,7 +379,8 @@ def _run_vertical(st, material_set):
     return {"value": v["k_tot_N_per_m"], "details": {
         "pressure_Pa": tv.pressure_Pa, "load_N": rs.vertical_load_N,
         "integration": _rule_name(rs.integration),
-        "fit": "OLS slope of ground force on rim deflection, 20-100 % of the load",
+        "fit": "Eq. 6-1: applied load / rim deflection at which the ground force reaches it",
+        "k_tot_slope_N_per_m": _finite(v["k_tot_slope_N_per_m"]),
         "k_tot_below_2kN_N_per_m": _finite(v["k_tot_below_2kN_N_per_m"]),
         "deflection_at_load_m": v["deflection_at_load_m"], **_run_info(run)}}
 
@@ -810,10 +814,18 @@ def _evidence(case, res) -> str | None:
     v = res.get("value")
     if case == "vertical_stiffness" and v is not None:
         low = d.get("k_tot_below_2kN_N_per_m")
-        return (f"ramp to {d['load_N']:g} N at {d['pressure_Pa'] / 1e3:g} kPa: slope "
-                f"{v / 1e3:.1f} N/mm over 20-100 % of the load"
-                + (f", {low / 1e3:.1f} N/mm below 2 kN" if low else "")
-                + f"; deflection at the load {_mm(d.get('deflection_at_load_m'))} mm; mass "
+        slope = d.get("k_tot_slope_N_per_m")
+        shape = ""
+        if low and slope:
+            shape = (" (progressive: stiffening with deflection)" if low < v < slope else
+                     " (softening with deflection)" if slope < v < low else "")
+        return (f"ramp to {d['load_N']:g} N at {d['pressure_Pa'] / 1e3:g} kPa: "
+                f"{d['load_N']:g} N over the deflection at it "
+                f"{_mm(d.get('deflection_at_load_m'))} mm = {v / 1e3:.1f} N/mm (Eq. 6-1); "
+                "slope of the curve"
+                + (f" {low / 1e3:.1f} N/mm below 2 kN" if low else "")
+                + (f", {slope / 1e3:.1f} N/mm over 20-100 % of the load" if slope else "")
+                + shape + "; mass "
                 f"scaling added {100 * (d.get('added_mass_fraction') or 0):.0f} % mass; energy "
                 f"balance error {d.get('energy_balance_error_1', float('nan')):.1e}")
     if case in ("lateral_stiffness", "longitudinal_stiffness"):

@@ -30,7 +30,9 @@ def register(sub) -> None:
         description="Inflate the tire with the rim held, press it on rigid ground at constant "
         "speed until the ground force reaches --load-N, hold, and write the record "
         "(t_s, deflection_m, force_N, rim_force_N) with its JSON sidecar. k_tot (N/m) is the "
-        "slope of ground force against deflection above 20 %% of the load.")
+        "study's Eq. 6-1: --load-N over the deflection at which the ground force reaches it "
+        "(the value compared with the measured 250 N/mm); the slope of ground force against "
+        "deflection above 20 %% of the load is printed beside it (the curve is progressive).")
     v.add_argument("--pressure-kPa", type=float, default=193.0, metavar="KPA",
                    help="inflation pressure in kPa (default 193; HLFS grid 103, 193, 275)")
     v.add_argument("--load-N", type=float, default=6000.0, metavar="N",
@@ -50,7 +52,7 @@ def register(sub) -> None:
         "calibrate", help="fit card adjustments so that k_tot, k_l, k_cx match the measured "
         "HLFS stiffnesses (250 / 305 / 302 N/mm)",
         description="Damped Gauss-Newton on the log ratios of the model's vertical (103 kPa "
-        "ramp to 6 kN), lateral (193 kPa, 5895 N, 400 N) and longitudinal (193 kPa, 5898 N, "
+        "ramp to 6 kN; k_tot = 6 kN over the deflection at it, the study's Eq. 6-1), lateral (193 kPa, 5895 N, 400 N) and longitudinal (193 kPa, 5898 N, "
         "1500 N) stiffnesses to the measured ones (hlfs_tire_validation_measured.csv), "
         "varying by default the carcass stack thickness factor (not printed; 3 x 1 mm "
         "assumed), the under-tread modulus factor and the tread compound modulus factor, "
@@ -182,13 +184,19 @@ def _vertical(args) -> int:
         from rigidring.records import write_record
 
         write_record(args.out, out["record"])
-    result = {"k_tot_N_per_m": out["k_tot_N_per_m"], "run": out["run"], "record": args.out}
+    from .calibrate import vertical_result
+
+    v = vertical_result(out, args.load_N)
+    result = {"k_tot_N_per_m": v["k_tot_N_per_m"], "k_tot_slope_N_per_m": out["k_tot_N_per_m"],
+              "deflection_at_load_m": v["deflection_at_load_m"], "run": out["run"],
+              "record": args.out}
     if args.json:
         print_json(result)
     else:
         r = out["run"]
-        print(f"k_tot = {out['k_tot_N_per_m'] / 1e3:.1f} N/mm at {args.pressure_kPa:g} kPa "
-              f"(max deflection {r['max_deflection_m'] * 1e3:.1f} mm, energy balance error "
+        print(f"k_tot = {v['k_tot_N_per_m'] / 1e3:.1f} N/mm at {args.pressure_kPa:g} kPa "
+              f"(Eq. 6-1; slope above 20 % of the load {out['k_tot_N_per_m'] / 1e3:.1f} N/mm; "
+              f"max deflection {r['max_deflection_m'] * 1e3:.1f} mm, energy balance error "
               f"{r['energy_balance_error_loading_1']:.1e}, {r['steps']} steps, "
               f"{r['wall_s']:.0f} s)")
     return 0
@@ -216,7 +224,7 @@ def _calibrate(args) -> int:
 
     from rigidring.cli import print_json
 
-    from .calibrate import (DEFAULT_PARAMETERS, CalibrationError, CheapSettings, calibrate,
+    from .calibrate import (DEFAULT_PARAMETERS, CalibrationError, RigSettings, calibrate,
                             card_change_table, write_calibrated)
     from .materials import CARD_PARAMETERS
 
@@ -240,8 +248,8 @@ def _calibrate(args) -> int:
     unknown = set(start) - set(names)
     if unknown:
         raise FECliError(f"--start: {sorted(unknown)} not among the varied parameters {names}")
-    settings = CheapSettings(mesh=args.mesh, target_dt_s=args.target_dt_s or None,
-                             threads=args.threads)
+    settings = RigSettings(mesh=args.mesh, target_dt_s=args.target_dt_s or None,
+                           threads=args.threads)
     jac = None
     if args.jacobian_mesh is not None:
         from dataclasses import replace

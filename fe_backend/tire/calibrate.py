@@ -3,8 +3,18 @@
 Targets (``rigidring/data/hlfs/hlfs_tire_validation_measured.csv``, Sharifi 2020 Sec. 3.3):
 
 * vertical ``k_tot`` = 250 N/mm, ramp load at 103 kPa (the figure text; the table of simulated
-  values lists 422 N/mm for 193 kPa): slope of ground force on rim deflection over 20-100 % of
-  the ramp's largest load (``vertical_load_N``, 6 kN), by :func:`identify.slopes.ols_line`;
+  values lists 422 N/mm for 193 kPa): the study's Eq. 6-1, ``k_tot = applied load / vertical
+  deflection``, a secant through the origin (Sec. 6.2.1, Table 6-1 "using 6000 N ramp
+  load"): the applied load ``vertical_load_N`` (6 kN) over the rim deflection at which the
+  ground force first reaches it (:func:`secant_at_load`). The FE curve is progressive (it
+  stiffens with deflection), so the slope over 20-100 % of the load (by
+  :func:`identify.slopes.ols_line`, compared with the 250 N/mm until session 4) is far above
+  the secant (coarse, printed cards: 321-329 against 251-259 N/mm) and the slope below 2 kN
+  below it (181 N/mm); both are kept as named details (``k_tot_slope_N_per_m``,
+  ``k_tot_below_2kN_N_per_m``). The study's Sec. 3.3 text also calls k_tot "the slope" of
+  force on deflection, but of the measured curve, which it describes as nearly linear: for
+  a linear curve slope and secant agree, for the FE's progressive one only Eq. 6-1 is the
+  definition the 250 N/mm can be compared with;
 * lateral ``k_l`` = 305 N/mm at 193 kPa, 5895 N, 400 N lateral (Eq. 3-4: force over steady
   lateral rim-to-ground displacement), :class:`fe_backend.rigs.LateralStiffnessRig` with
   ``control="displacement"``;
@@ -146,10 +156,10 @@ from rigidring.errors import DataFileError
 
 from .materials import CARD_PARAMETERS, hlfs_material_cards
 
-__all__ = ["CalibrationError", "Target", "measured_targets", "RigSettings", "CheapSettings",
-           "TANGENTIAL_RIGS", "tangential_rig", "vertical_rig", "vertical_result", "evaluate",
-           "EvaluationCache", "calibrate", "CalibrationResult", "write_calibrated", "card_change_table",
-           "DEFAULT_PARAMETERS", "DEFAULT_START"]
+__all__ = ["CalibrationError", "Target", "measured_targets", "RigSettings",
+           "TANGENTIAL_RIGS", "tangential_rig", "vertical_rig", "secant_at_load",
+           "vertical_result", "evaluate", "EvaluationCache", "calibrate", "CalibrationResult",
+           "write_calibrated", "card_change_table", "DEFAULT_PARAMETERS", "DEFAULT_START"]
 
 #: the adjustments the default calibration varies: the carcass stack thickness (not printed),
 #: the under-tread modulus (a suspect card) and the tread compound's modulus
@@ -249,7 +259,8 @@ class RigSettings:
         Mass scaling (the coarse tire's stable step is 2.75 us unscaled; reported); None: no
         scaling.
     vertical_load_N : float (N), default 6000
-        Largest load of the vertical ramp (k_tot fitted over 20-100 % of it).
+        Applied load of the vertical ramp (k_tot = this load over the deflection at it,
+        Eq. 6-1).
     press_speed_m_per_s : float (m/s), default 0.25
     lateral_speed_m_per_s, longitudinal_speed_m_per_s : float (m/s), defaults 0.05, 0.1
         Rim speeds of the displacement-controlled tangential rigs.
@@ -311,9 +322,6 @@ class RigSettings:
                          integration=self.integration)
 
 
-#: the former name of :class:`RigSettings`
-CheapSettings = RigSettings
-
 _TIRE_FIELDS = ("mesh", "lug_count", "integration", "target_dt_s", "press_speed_m_per_s",
                 "hold_s", "inflation_s", "settle_s")
 #: the :class:`RigSettings` fields each rig reads
@@ -358,13 +366,47 @@ def vertical_rig(target: Target, settings: RigSettings):
                                 **c)
 
 
+def secant_at_load(deflection_m, force_N, load_N: float) -> tuple[float, float]:
+    """The study's Eq. 6-1 on a loading curve: ``k_tot = load_N / x_load``, where ``x_load``
+    (m) is the deflection at which the force first reaches ``load_N`` (N), linearly
+    interpolated between the two samples around it. Returns ``(k_tot_N_per_m, x_load_m)``;
+    NaN for both if the force never reaches the load or the deflection there is not
+    positive. Unlike :func:`identify.slopes.secant_stiffness` (largest force over its
+    deflection), it does not depend on how far the force overshoots the load before the rig
+    stops."""
+    x = np.asarray(deflection_m, dtype=float)
+    f = np.asarray(force_N, dtype=float)
+    if not (math.isfinite(load_N) and load_N > 0):
+        raise ValueError(f"secant_at_load: load_N must be > 0 (N), got {load_N!r}")
+    if x.shape != f.shape or x.ndim != 1:
+        raise ValueError("secant_at_load: deflection_m and force_N must be 1-D arrays of the "
+                         f"same length, got shapes {x.shape} and {f.shape}")
+    nan = float("nan")
+    hit = np.nonzero(f >= load_N)[0]
+    if hit.size == 0:
+        return nan, nan
+    i = int(hit[0])
+    if i == 0:
+        x_load = float(x[0])
+    else:
+        w = (load_N - f[i - 1]) / (f[i] - f[i - 1])
+        x_load = float(x[i - 1] + w * (x[i] - x[i - 1]))
+    if not x_load > 0:
+        return nan, nan
+    return load_N / x_load, x_load
+
+
 def vertical_result(out: dict, load_N: float) -> dict:
     """What a vertical ramp run ``out`` (:meth:`VerticalStiffnessRig.run`) measured:
-    ``k_tot_N_per_m`` (OLS slope of ground force on rim deflection over 20-100 % of
-    ``load_N``, up to where the load is first reached), identify's automatic-window value
-    ``k_tot_identify_N_per_m`` and secant ``k_tot_secant_N_per_m``, the slope below 2 kN
-    ``k_tot_below_2kN_N_per_m``, ``deflection_at_load_m``, ``largest_force_N``,
-    ``reached_load``; NaN where not measurable."""
+    ``k_tot_N_per_m``, the study's Eq. 6-1 (``load_N`` over the rim deflection where the
+    ground force first reaches it, :func:`secant_at_load`: the value compared with the
+    measured 250 N/mm and calibrated); as named details of the progressive curve, the OLS
+    slope of ground force on rim deflection over 20-100 % of ``load_N`` up to where the load
+    is first reached ``k_tot_slope_N_per_m``, the slope below 2 kN
+    ``k_tot_below_2kN_N_per_m``, identify's automatic-window value
+    ``k_tot_identify_N_per_m`` and its largest-force secant ``k_tot_secant_N_per_m``;
+    ``deflection_at_load_m``, ``largest_force_N``, ``reached_load``; NaN where not
+    measurable."""
     from identify.procedures import vertical_stiffness_ramp
     from identify.slopes import ols_line
 
@@ -376,7 +418,8 @@ def vertical_result(out: dict, load_N: float) -> dict:
     before = h["t_s"] <= t_stop
     up = (force >= 0.2 * load_N) & before
     nan = float("nan")
-    k_tot = float(ols_line(defl[up], force[up])[0]) if reached and up.sum() >= 3 else nan
+    k_tot, x_load = secant_at_load(defl, force, load_N) if reached else (nan, nan)
+    k_slope = float(ols_line(defl[up], force[up])[0]) if reached and up.sum() >= 3 else nan
     low = (force > 0) & (force <= 2000.0) & before
     k_low = float(ols_line(defl[low], force[low])[0]) if low.sum() >= 3 else nan
     press = before & (force > 0)
@@ -385,9 +428,11 @@ def vertical_result(out: dict, load_N: float) -> dict:
         k_ident, k_sec = float(ident.value["k_tot"]), float(ident.details["k_tot_secant"])
     except ValueError:
         k_ident = k_sec = nan
-    return {"k_tot_N_per_m": k_tot, "k_tot_identify_N_per_m": k_ident,
+    return {"k_tot_N_per_m": k_tot, "k_tot_slope_N_per_m": k_slope,
+            "k_tot_identify_N_per_m": k_ident,
             "k_tot_secant_N_per_m": k_sec, "k_tot_below_2kN_N_per_m": k_low,
-            "deflection_at_load_m": float(defl[before].max()) if before.any() else nan,
+            "deflection_at_load_m": x_load if reached else (
+                float(defl[before].max()) if before.any() else nan),
             "largest_force_N": float(force.max()), "reached_load": reached}
 
 
@@ -403,8 +448,9 @@ def evaluate(adjustments: Mapping[str, float], settings: RigSettings | None = No
     Returns
     -------
     dict
-        ``k_tot_N_per_m``, ``k_l_N_per_m``, ``k_cx_N_per_m``, the vertical identify
-        ``k_tot_identify_N_per_m`` (automatic linear window) and secant, the tangential
+        ``k_tot_N_per_m`` (Eq. 6-1 secant at the applied load), ``k_l_N_per_m``,
+        ``k_cx_N_per_m``, the vertical details of :func:`vertical_result` (20-100 % slope,
+        slope below 2 kN, identify's automatic window and secant), the tangential
         loading-branch slopes and held displacements and vertical forces,
         ``energy_balance_error_1`` (largest of all stages), ``wall_s``,
         ``mass_scaling_added_fraction``, ``reached`` (all loads reached), ``symbols`` (the
@@ -416,17 +462,17 @@ def evaluate(adjustments: Mapping[str, float], settings: RigSettings | None = No
     w0 = time.perf_counter()
     nan = float("nan")
     out = {f"{s}_N_per_m": nan for s in _SYMBOLS}
-    out.update({"k_tot_identify_N_per_m": nan, "k_tot_secant_N_per_m": nan,
-                "symbols": list(symbols)})
+    out.update({"k_tot_slope_N_per_m": nan, "k_tot_identify_N_per_m": nan,
+                "k_tot_secant_N_per_m": nan, "symbols": list(symbols)})
     errs, reached = [], []
     for sym in symbols:
         tire = st.tire(adjustments, material_set)
         if sym == "k_tot":
             vert = vertical_rig(tg["k_tot"], st).run(tire)
             v = vertical_result(vert, st.vertical_load_N)
-            out.update({k: v[k] for k in ("k_tot_N_per_m", "k_tot_identify_N_per_m",
-                                          "k_tot_secant_N_per_m", "k_tot_below_2kN_N_per_m",
-                                          "deflection_at_load_m")})
+            out.update({k: v[k] for k in ("k_tot_N_per_m", "k_tot_slope_N_per_m",
+                                          "k_tot_identify_N_per_m", "k_tot_secant_N_per_m",
+                                          "k_tot_below_2kN_N_per_m", "deflection_at_load_m")})
             run = vert["run"]
             errs += [run["energy_balance_error_inflation_1"],
                      run["energy_balance_error_loading_1"]]
@@ -462,7 +508,7 @@ class EvaluationCache:
     """One JSON file per evaluation in ``directory`` (created), named by the SHA-1 of the
     adjustments (rounded to 12 significant digits), the settings and the targets."""
 
-    VERSION = 3
+    VERSION = 4  # 4: k_tot is the Eq. 6-1 secant at the applied load
 
     def __init__(self, directory):
         self.dir = Path(directory)
@@ -801,7 +847,7 @@ def write_calibrated(result: CalibrationResult, path=None, *, verification: Mapp
         "procedure": ("fe_backend.tire.calibrate.calibrate: damped Gauss-Newton "
                       "(Levenberg-Marquardt, forward-difference Jacobian, Broyden updates) in "
                       "log-scale / 10-deg coordinates on the log ratios of k_tot (vertical "
-                      "ramp, slope over 20-100 % of the load), k_l (lateral, displacement "
+                      "ramp, Eq. 6-1: applied load over the deflection at it), k_l (lateral, displacement "
                       "control, steady force / displacement) and k_cx (longitudinal, same) to "
                       "the measured values; rigs in fe_backend.rigs with the settings below"),
         "parameters": dict(result.parameters),

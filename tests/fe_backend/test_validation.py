@@ -45,6 +45,13 @@ def test_cases_filled_with_finite_values_in_their_units(doc):
         assert e["details"]["settings"] is not None
     k = cases["vertical_stiffness"]["simulated"]
     assert math.isfinite(k) and 20e3 < k < 2e6          # N/m
+    # k_tot is the study's Eq. 6-1: the applied load over the deflection at it (a secant),
+    # with the curve's slopes kept as details
+    vd = cases["vertical_stiffness"]["details"]["baseline"]
+    assert "Eq. 6-1" in vd["fit"]
+    assert k == pytest.approx(vd["load_N"] / vd["deflection_at_load_m"], rel=1e-9)
+    assert vd["k_tot_slope_N_per_m"] > 0
+    assert "Eq. 6-1" in cases["vertical_stiffness"]["details"]["evidence"]
     lon = cases["longitudinal_stiffness"]
     if lon["simulated"] is not None:
         assert 20e3 < lon["simulated"] < 5e6

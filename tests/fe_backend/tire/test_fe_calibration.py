@@ -338,3 +338,36 @@ def test_two_fidelity_calibration_meets_the_fine_model_with_a_borrowed_jacobian(
     assert res.jacobian_settings["mesh"]["n_theta"] == 48
     best = fine(res.parameters)
     assert res.achieved["k_l"] == pytest.approx(best["k_l_N_per_m"], rel=1e-12)
+
+
+def test_k_tot_is_the_eq_6_1_secant_at_the_applied_load_of_a_progressive_curve():
+    """The study's Eq. 6-1, ``k_tot = applied load / vertical deflection``, on a progressive
+    (stiffening) curve ``F = k0 x + k2 x^2`` sampled as a rig records it, running past the
+    load: the deflection at the load solves ``k2 x^2 + k0 x - L = 0``, so the secant is
+    ``L / x_L`` with ``x_L = (-k0 + sqrt(k0^2 + 4 k2 L)) / (2 k2)`` (within 1e-4: linear
+    interpolation between samples 0.05 mm apart), independent of how far the force
+    overshoots; the tangent there, ``k0 + 2 k2 x_L``, and any slope over 20-100 % of the load
+    exceed it, the initial slope ``k0`` is below it. A curve that never reaches the load
+    gives NaN; bad input is refused."""
+    k0, k2, load = 180e3, 6.0e6, 6000.0          # N/m, N/m^2, N
+    x = np.arange(0.0, 0.030, 5e-5)
+    f = k0 * x + k2 * x * x
+    x_l = (-k0 + math.sqrt(k0 * k0 + 4 * k2 * load)) / (2 * k2)
+    k, xl = cal.secant_at_load(x, f, load)
+    assert xl == pytest.approx(x_l, rel=1e-4)
+    assert k == pytest.approx(load / x_l, rel=1e-4)
+    assert k0 < k < k0 + 2 * k2 * x_l
+    up = (f >= 0.2 * load) & (x <= x_l)
+    assert np.polyfit(x[up], f[up], 1)[0] > 1.1 * k
+    assert math.isnan(cal.secant_at_load(x, f, 1e6)[0])
+    with pytest.raises(ValueError, match="load_N"):
+        cal.secant_at_load(x, f, -1.0)
+    with pytest.raises(ValueError, match="same length"):
+        cal.secant_at_load(x, f[:-1], load)
+
+
+def test_settings_have_one_name():
+    """The measured-condition rig settings are :class:`RigSettings` only (the former alias is
+    gone), and its vertical load is the applied load of Eq. 6-1 (6 kN, Table 6-1)."""
+    assert not hasattr(cal, "CheapSettings")
+    assert cal.RigSettings().vertical_load_N == 6000.0

@@ -53,7 +53,7 @@ def test_calibrated_coarse_tire_meets_the_three_measured_stiffnesses_within_10_p
     (``fe_backend/tire/data/hlfs_calibrated.json``, written by ``rigidring fe calibrate
     --write``), run by the measured-condition rigs of the calibration and the validation
     runner (one :class:`~fe_backend.tire.calibrate.RigSettings`: selectively integrated lugs,
-    10 us mass scaling), gives k_tot (103 kPa ramp to 6 kN, slope over 20-100 %), k_l
+    10 us mass scaling), gives k_tot (103 kPa ramp, Eq. 6-1: 6 kN over the deflection at it), k_l
     (193 kPa, 5895 N, 400 N, displacement control) and k_cx (193 kPa, 5898 N, 1500 N) each
     within 10 % of the measured 250, 305 and 302 N/mm (hlfs_tire_validation_measured.csv),
     all at once; every rig reaches its load and the energy balance closes within 2 %. The
