@@ -59,6 +59,38 @@ share alone is below the 305 N/mm target, so no single change can close the gap:
 * not the rig: friction 2.0 instead of 0.8 gives 138.4, a 4 times slower drive with a twice
   longer hold 136.7 (quasi-static within 1 %), the vertical force stays within 2 % of the
   load.
+
+Session 5 (13 Dec 2026; ``examples/fe_lateral_structure.py``: one structural assumption changed
+at a time, the calibration's measured-condition rigs :class:`fe_backend.tire.calibrate.
+RigSettings`, coarse mesh, selectively integrated lugs, 10 us mass scaling, crown 35 deg;
+k_tot by Eq. 6-1 at 103 kPa; loaded machine). In N/mm, k_tot / k_l (sidewall share, tread
+share) / k_cx, measured 250 / 305 / 302:
+
+* shipped model: 254.9 / 160.5 (303, 348) / 209.9; contact share 17400 (no slip): both
+  shares are about half of what 305 N/mm in series needs (about 600 each);
+* under-tread card 2 as stiff as the tread card (x13.2; printed G 0.47 MPa, a suspect card):
+  341.5 / 272.5 (495, 665) / 356.5. The only change that moves both shares: the lugs stop
+  rocking on the soft base (tread share x1.9) and the crown band (carcass, plies and 15 mm of
+  under tread) gains lateral bending stiffness, so the lateral load spreads over more of the
+  sidewall (sidewall share x1.6). It stiffens the vertical by 34 % too (the soft base is a
+  quarter of the vertical compliance at 6 kN);
+* lower sidewall tied to the rim up to 50 mm (25 mm shipped; on coarse the station at 47 mm
+  is tied as well): 262.9 / 182.8 (384, 355) / 219.2: the sidewall share alone, +27 %, for
+  +3 % vertical: the flange/bead tie is a lateral lever that barely touches k_tot.
+
+Printed in the study: the dimensions, the lug pattern, every material card (Tables 3-1..3-4,
+including the 0.47 MPa under tread and the 0/90 deg carcass layers), membrane elements for the
+carcass and plies (no bending stiffness: Sec. 3.2.2), beams for the beads and a rigid rim.
+Ours: rim width (W7), flange tie height (25 mm), sidewall rubber (8 mm) and tread base (15 mm)
+thicknesses, section shape, carcass and ply layer thicknesses (1 and 2 mm), the 35 deg crown
+angle. The FE tire's mass, 25.3 kg against the printed 37.2 kg (the study's FE model 38.0),
+says the unprinted thicknesses hold too little material: about 12 kg of structure is missing
+(the under tread at the text's 1224 kg/m^3 instead of the card's 596 adds 3.5 kg, the carcass
+stack twice as thick 4.8 kg, 16 mm sidewall rubber 3.6 kg). On the coarse mesh each lug is
+two face-disconnected blocks of two cells (84 blocks for 42 lugs; on ``standard`` each lug is
+one block of 11 cells), so the lug halves can rock separately; what that does to the tread
+share is not measured (the standard mesh, with whole lugs, gives a lower k_cx: 124 against
+202 N/mm, issue #4's open mesh-convergence question).
 """
 
 from __future__ import annotations

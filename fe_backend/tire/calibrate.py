@@ -131,6 +131,20 @@ cannot be met at once with these cards: the model's ratios k_tot / k_l = 2.05 an
 k_cx = 1.57 (measured 0.82 and 0.83) are set by its structure, not by moduli that scale all
 three together. No calibrated set is shipped.
 
+Status, session 5 (13 Dec 2026, the same settings, k_tot now by Eq. 6-1). The definition of
+k_tot decided the vertical: the shipped model gives 254.9 N/mm (+2.0 %; deflection 23.5 mm at
+6 kN; slope 175.9 below 2 kN, 329.3 over 20-100 %: a progressive curve), k_l 160.5 (-47 %),
+k_cx 209.9 (-30 %). The structural study (:mod:`fe_backend.rigs.lateral`,
+``examples/fe_lateral_structure.py``, one assumption at a time) found the under-tread card
+(printed shear modulus 0.47 MPa) the one change that moves both lateral shares: as stiff as
+the tread card (x13.2) 341.5 / 272.5 / 356.5 N/mm, k_l's sidewall and tread shares x1.6 and
+x1.9; the 50 mm flange tie raises the sidewall share alone (262.9 / 182.8 / 219.2). Together
+with the tread compound x0.6 (G 3.8 MPa): 314.0 / 320.4 / 298.9 (k_l +5 % and k_cx -1 %
+met, k_tot +26 %; k_l's shares 811 and 548 N/mm). What is left is the vertical against the longitudinal: the tread compound's modulus
+lowers k_tot (d ln k_tot / d ln p about 0.3) only at twice the cost in k_cx (0.6), and the
+coarse k_cx itself is not mesh-converged (``standard`` 124 N/mm). No calibrated set is
+shipped.
+
 References
 ----------
 Sharifi, M. (2020). Modelling and validation of agricultural tire-terrain interaction. MASc

@@ -42,12 +42,12 @@ def test_sidewall_share_of_the_lateral_stiffness_rises_with_pressure_the_tread_s
 
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, raises=AssertionError,
-                   reason="issue #4: no calibrated set meets the three at once; "
-                   "coarse, selective lugs, crown 35 deg, printed cards: k_tot 329.3 (+32 %), "
-                   "k_l 160.5 (-47 %), k_cx 209.9 N/mm (-30 %); best bounded calibration step "
-                   "(carcass x1.47, under tread x4.48, tread x0.59): 360.6 / 191.4 / 226.8; "
-                   "every defensible card adjustment stiffens k_tot with k_l and k_cx "
-                   "(fe_backend.tire.calibrate, session-4 status)")
+                   reason="issue #4: no calibrated set meets the three at once; coarse, "
+                   "selective lugs, crown 35 deg, k_tot by Eq. 6-1: printed cards k_tot 254.9 "
+                   "(+2 %), k_l 160.5 (-47 %), k_cx 209.9 N/mm (-30 %); under tread as the "
+                   "tread card, 50 mm flange tie, tread x0.6 (examples/fe_lateral_structure.py):"
+                   " 314.0 (+26 %) / 320.4 (+5 %) / 298.9 (-1 %): the vertical is left, and "
+                   "the tread modulus that lowers it costs k_cx twice as much (session 5)")
 def test_calibrated_coarse_tire_meets_the_three_measured_stiffnesses_within_10_percent():
     """Issue #4 acceptance: the coarse HLFS tire with the shipped calibrated material set
     (``fe_backend/tire/data/hlfs_calibrated.json``, written by ``rigidring fe calibrate
@@ -74,3 +74,33 @@ def test_calibrated_coarse_tire_meets_the_three_measured_stiffnesses_within_10_p
     targets = cal.measured_targets()
     for s in ("k_tot", "k_l", "k_cx"):
         assert res[f"{s}_N_per_m"] == pytest.approx(targets[s].value_N_per_m, rel=0.10), s
+
+
+@pytest.mark.slow
+def test_a_stiff_under_tread_raises_both_lateral_shares():
+    """Displacement-controlled lateral test at the measured condition (193 kPa, 5895 N,
+    400 N; the calibration's :class:`~fe_backend.tire.calibrate.RigSettings`: coarse, selective
+    lugs, 10 us mass scaling, crown 35 deg) on the shipped tire and on the same tire with the
+    under-tread card (printed shear modulus 0.47 MPa) as stiff as the tread card (x13.2).
+
+    Physics: the lugs stand on the 15 mm under tread; on the soft card they rock on it, so
+    a base as stiff as the lugs must raise the tread share (carcass under the contact
+    relative to the contact surface) markedly (measured 348 -> 665 N/mm: asserted > 1.5x).
+    The under tread is also part of the crown band (with the carcass and plies, which are
+    membranes without bending stiffness): stiffer, the band spreads the lateral load over a
+    longer arc of the sidewall, so the sidewall share (rim relative to the carcass under the
+    contact) rises too (303 -> 495: asserted > 1.3x), unlike any card of the sidewall itself
+    (rubber x2 changed nothing, session 3). No contact node slides; the energy balance closes
+    within 2 %."""
+    from fe_backend.tire import calibrate as cal
+
+    st = cal.RigSettings()
+    rig = cal.tangential_rig("k_l", cal.measured_targets()["k_l"], st)
+    soft = lateral_compliance_split(rig, st.tire(cal.DEFAULT_FIXED))
+    stiff = lateral_compliance_split(rig, st.tire(dict(cal.DEFAULT_FIXED,
+                                                       under_tread_modulus_scale=13.2)))
+    for split in (soft, stiff):
+        assert split["energy_balance_error_1"] < 0.02
+        assert split["sliding_fraction_1"] < 0.05
+    assert stiff["k_tread_N_per_m"] > 1.5 * soft["k_tread_N_per_m"]
+    assert stiff["k_sidewall_N_per_m"] > 1.3 * soft["k_sidewall_N_per_m"]

@@ -134,3 +134,45 @@ def test_every_preset_has_two_hexahedron_layers_through_the_rubber(preset):
     base = r[r <= 0.420 - 0.030 + 1e-6]
     assert len(base) >= 3
     assert np.diff(base).max() <= 0.015 / 2 + 1e-6
+
+
+def _structure_example():
+    import importlib.util
+    import sys
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[3] / "examples" / "fe_lateral_structure.py"
+    spec = importlib.util.spec_from_file_location("fe_lateral_structure_example", path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_structure_variants_change_what_they_name_and_the_mass_says_structure_is_missing():
+    """The single-change variants of ``examples/fe_lateral_structure.py`` change what they
+    name: the 50 mm flange tie ties the coarse mesh's second station above the bead seat (at
+    47 mm) as well, i.e. one more ring of every rubber layer on each side (1008 -> 1512 tied
+    nodes); the under tread "as the tread" has the tread card's shear modulus (13.2 x 0.474 =
+    6.26 MPa, within 1 %); the 16 mm sidewall rubber doubles the mass of the 8 mm sidewall
+    rubber (within 15 %: the carcass line moves inwards by the extra 8 mm). The shipped
+    tire's mass (rubber and membranes, rim apart) is 25.3 kg, 32 % below the printed 37.2 kg:
+    the unprinted thicknesses hold too little material (asserted: below 0.75 x 37.2)."""
+    from fe_backend.tire.calibrate import RigSettings
+
+    ex = _structure_example()
+    st = RigSettings()
+    base = ex.build_tire(ex.VARIANTS["baseline"], st)
+    flange = ex.build_tire(ex.VARIANTS["flange_50mm"], st)
+    res = base.mesh.resolution
+    assert len(flange.mesh.bead_nodes) == len(base.mesh.bead_nodes) + 2 * res.n_theta * (
+        res.n_rubber + 1)
+    ut = ex.build_tire(ex.VARIANTS["under_tread_as_tread"], st)
+    assert ut.rubber[2].shear_modulus_Pa == pytest.approx(base.rubber[1].shear_modulus_Pa,
+                                                          rel=0.01)
+    m0 = base.tire_mass_kg()
+    assert m0 < 0.75 * ex.PRINTED_MASS_KG
+    sw = base.mass_by_part()
+    thick = ex.build_tire(ex.VARIANTS["sidewall_rubber_16mm"], st)
+    assert thick.tire_mass_kg() - m0 == pytest.approx(sw["sidewall upper"]
+                                                      + sw["sidewall lower"], rel=0.15)
