@@ -13,8 +13,11 @@ Procedure here (times in s, defaults in brackets):
    ``inflation_alpha_per_s`` [150 1/s] on all nodes), place the ground ``gap_m`` [0.5 mm]
    under the tread, put the study's sidewall damping in place (Table 3-5).
 2. Press the rim down at ``press_speed_m_per_s`` [0.25 m/s] until the ground force reaches
-   ``load_N`` [5898 N]; the rim then stays at that height (vertical dof held: the ground force
-   is recorded and stays within a few per cent of the load, see ``ground_fz_N``).
+   ``load_N`` [5898 N] (:func:`fe_backend.rigs._ground.press_until_load`); with
+   ``vertical_control="position"`` [default] the rim then stays at that height (the ground
+   force is recorded, ``ground_fz_N``: within 1 % of the load on ``coarse``, 8 % low on
+   ``standard`` over the hold, see below); with ``"load"`` a servo on the rim height brings
+   the ground force within 1 % of the load and holds it there through the drive and hold.
 3. Baseline: the rim is held for 5 ms; the mean longitudinal ground force (the inclined lugs
    leave some on the pressed tire) is the zero of the applied force.
 4. Displacement control: the rim (all rotations held: no spin) moves along +x at a speed rising
@@ -34,6 +37,41 @@ displacement. The record (kind ``longitudinal_stiffness``) carries ``t_s``, ``x_
 The slope of force on displacement over 20-100 % of the force (``identify.slopes.ols_line``)
 is reported as ``k_cx_slope_N_per_m``. The energy balance of every stage is checked by the
 solver (``energy_balance_error_1``).
+
+Mesh convergence (issue #4; :func:`tangential_compliance_split`, ``examples/fe_convergence.py
+--kcx``; 193 kPa, 5898 N, 1500 N, 10 us mass scaling (+105 % mass on both meshes), 1 thread,
+measured 13 Dec 2026 on a loaded machine). ``k_cx`` is NOT mesh-converged:
+
+=====================  ==========  ==========  ===========  ===========
+figure                 coarse       standard    coarse       standard
+                       lugs         lugs        tread        tread
+=====================  ==========  ==========  ===========  ===========
+k_cx (N/mm)            199.7        124.1       248.7        148.6
+sidewall share (N/mm)  1601         1182        1758         1312
+tread share (N/mm)     234          149         296          176
+contact share (N/mm)   9134         1939        12765        3498
+ground fz, hold (N)    5885         5444        5947         5550
+contact nodes / lugs   19 / 7       30 / 5      19 / 7       28 / 5
+=====================  ==========  ==========  ===========  ===========
+
+(shares: force over the rim-to-carcass, carcass-to-tread-surface and surface-to-ground
+displacements; their compliances add up to ``1 / k_cx``; "lugs" counts face-connected lug
+blocks touching the ground.) What it is not: the hexahedron rule (one-point or selective under
+tread: -38 % and -40 %), mass scaling (same added fraction), friction sliding (no node at the
+Coulomb limit on either mesh at the end of the hold; the contact share is 6 % of the
+compliance on ``standard``). Part of it is the rig: with the rim height fixed where the press
+first saw 5898 N, the ground force rises after the stop (6216 / 6083 N at the drive start)
+and falls while the rim is driven and the lugs lean (5885 / 5444 N over the hold, -0.2 /
+-7.7 %): ``vertical_control="load"`` holds it at the load. Most of it is the tread share (x1.57)
+and it follows the lug discretisation, which changes in kind between the presets: the lug
+cells are the tread cells whose centres fall inside each lug's 139 x 25 mm parallelogram
+(34 deg), so a ``coarse`` lug is two 1 x 2-cell blocks (27.6 mm along x, 68 mm across, not
+inclined) joined along one edge, a ``standard`` lug a face-connected four-row staircase of
+13.7 x 20 mm cells (2 cells thick along x), with 12 % less lug area (meshed 0.1466 / 0.1283 /
+0.1377 m2 on coarse / standard / fine against 0.1460 printed). ``coarse`` is therefore not a
+coarser model of the same lugs, and a calibration of ``k_cx`` on ``coarse`` does not carry to
+the finer meshes; the fix belongs in the mesh (lugs meshed on their true footprint at every
+resolution).
 """
 
 from __future__ import annotations
