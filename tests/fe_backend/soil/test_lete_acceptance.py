@@ -89,6 +89,12 @@ def test_lete_start_card_on_the_25mm_bed_meets_the_acceptance():
     with this strength is 232 kPa on this bed without a cap, and compaction lowers it).
     A power cap (H 1 MPa, m 0.8) read +11.6, +54.8, +95.1, +127.9, +152.3, +170.5, +185.3,
     +195.0, +185.9, +178.0 %: z ~ p^1.78, the shear zone makes the SPH curve convex.
+    Best plate measured (W 0.0035, H 4.571 MPa, the same H W = 16 kPa): -21.5, -16.1,
+    -11.1, -7.9, -7.5, -7.2, -4.3, +2.7, +19.8, +64.6 % (80-160 kPa within 8 %; its box not
+    run). What blocks 180-200 kPa: the plate limit of a Mohr-Coulomb soil with the box
+    strength (at most 248 kPa, psi = 0; 232 kPa on this bed, lower with compaction), while
+    Bekker's curve still rises gently at 200 kPa (dz/dp = z / (n p) = 0.086 mm/kPa): the
+    card's cone does not strengthen as the sand under the plate densifies.
     Box (preconsolidated, 20 mm spacing): peaks 19.32, 33.10, 63.04 kPa at 22.64, 50.53,
     100.64 kPa on the split plane (closed form c_ds + sigma tan(31.1 deg): 14.95, 31.80,
     62.02 kPa) -> c 5.76 kPa (+4.46 kPa), phi 29.46 deg (-1.64 deg). The two upper runs are
