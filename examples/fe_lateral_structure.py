@@ -108,6 +108,13 @@ VARIANTS = {
         "ours (see the single variants)",
         geometry={"rim_flange_height_m": 0.050},
         adjustments={"under_tread_modulus_scale": 13.0, "tread_rubber_modulus_scale": 0.385}),
+    "combined_ut13_flange50_lugs0385": Variant(
+        "the probe with the lugs alone (card 1) x0.385 (G 2.4 MPa, a typical lug compound), "
+        "the under tread and shoulder kept stiff: does softening only the lugs give back "
+        "k_tot without costing k_l?",
+        "ours (see the single variants)",
+        geometry={"rim_flange_height_m": 0.050},
+        adjustments={"under_tread_modulus_scale": 13.0, "lug_rubber_modulus_scale": 0.385}),
     "rim_w8": Variant(
         "8.00 in rim (7.00 in shipped): beads 25 mm further apart",
         "ours: the study gives no rim width",

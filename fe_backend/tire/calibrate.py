@@ -140,10 +140,15 @@ k_cx 209.9 (-30 %). The structural study (:mod:`fe_backend.rigs.lateral`,
 the tread card (x13.2) 341.5 / 272.5 / 356.5 N/mm, k_l's sidewall and tread shares x1.6 and
 x1.9; the 50 mm flange tie raises the sidewall share alone (262.9 / 182.8 / 219.2). Together
 with the tread compound x0.6 (G 3.8 MPa): 314.0 / 320.4 / 298.9 (k_l +5 % and k_cx -1 %
-met, k_tot +26 %; k_l's shares 811 and 548 N/mm). What is left is the vertical against the longitudinal: the tread compound's modulus
-lowers k_tot (d ln k_tot / d ln p about 0.3) only at twice the cost in k_cx (0.6), and the
-coarse k_cx itself is not mesh-converged (``standard`` 124 N/mm). No calibrated set is
-shipped.
+met, k_tot +26 %; k_l's shares 811 and 548 N/mm). The crown rubber that gives back the
+vertical also takes the lateral: tread compound (cards 1-3) x0.385 instead of x0.6: 273.6 /
+187.6 / 197.0 (d ln k / d ln p here 0.31 / 1.21 / 0.94); the lugs alone (card 1,
+``lug_rubber_modulus_scale``) x0.385 with the under tread and shoulder kept stiff: 318.2 /
+296.5 / 228.5: softening the lugs does not lower k_tot, so the vertical compliance lost with
+the stiff under tread sits in the crown band that also carries k_l. What is left is a lever
+on the vertical alone (the flange tie and the rim width act on the lateral alone, the crown
+rubber on both), and the coarse k_cx is not mesh-converged (``standard`` 124 N/mm). No
+calibrated set is shipped.
 
 References
 ----------
@@ -571,13 +576,14 @@ def _from_u(name: str, u: float) -> float:
 #: (3 x 1 mm assumed) between 1.5 and 9 mm (a 4-8 ply-rating bias carcass is 3-8 mm);
 #: the sidewall compound within a factor 2 of its card; the tread compound (printed shear
 #: modulus 2 (C10 + C01) = 6.26 MPa, about three times a typical lug compound's 1.5-2.3 MPa
-#: at Shore A 60-70) from x0.25 (1.57 MPa) to x2; the under-tread card (G 0.47 MPa printed)
-#: from half up to the tread card's modulus (x13)
+#: at Shore A 60-70) from x0.25 (1.57 MPa) to x2, the lugs alone likewise; the under-tread
+#: card (G 0.47 MPa printed) from half up to the tread card's modulus (x13)
 PARAMETER_BOUNDS = {"carcass_crown_angle_deg": (25.0, 45.0),
                     "carcass_cord_modulus_scale": (1 / 3, 3.0),
                     "carcass_parent_modulus_scale": (1 / 3, 3.0),
                     "carcass_thickness_scale": (0.5, 3.0),
                     "tread_rubber_modulus_scale": (0.25, 2.0),
+                    "lug_rubber_modulus_scale": (0.25, 2.0),
                     "sidewall_rubber_modulus_scale": (0.5, 2.0),
                     "under_tread_modulus_scale": (0.5, 13.0)}
 

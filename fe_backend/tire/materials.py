@@ -270,6 +270,11 @@ CARD_PARAMETERS = {
         "it (under the crown the belt plies of card 7 are unchanged)"),
     "sidewall_rubber_modulus_scale": (
         "1", "factor on C10 and C01 of the sidewall rubber (cards 4, 5)"),
+    "lug_rubber_modulus_scale": (
+        "1", "factor on C10 and C01 of the lugs alone (card 1, printed shear modulus 6.26 MPa, "
+        "about three times a typical lug compound's); multiplies with the tread factor. "
+        "Separates the lugs, which carry the vertical load on rigid ground, from the crown "
+        "band (under tread, shoulder) that carries the lateral load into the sidewall"),
 }
 
 
@@ -305,9 +310,10 @@ def adjust_cards(cards: dict, parameters: dict) -> dict:
             out[6]["parent_E_Pa"] *= f
         elif name == "carcass_thickness_scale":
             out[6]["thickness_scale"] = out[6].get("thickness_scale", 1.0) * f
-        elif name == "under_tread_modulus_scale":
-            out[2]["C10_Pa"] *= f
-            out[2]["C01_Pa"] *= f
+        elif name in ("under_tread_modulus_scale", "lug_rubber_modulus_scale"):
+            pid = 2 if name == "under_tread_modulus_scale" else 1
+            out[pid]["C10_Pa"] *= f
+            out[pid]["C01_Pa"] *= f
         else:
             for pid in ((1, 2, 3) if name == "tread_rubber_modulus_scale" else (4, 5)):
                 out[pid]["C10_Pa"] *= f

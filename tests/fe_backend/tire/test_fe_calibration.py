@@ -280,6 +280,14 @@ def test_carcass_thickness_and_under_tread_adjustments_scale_what_they_name():
     assert rows[("6", "thickness_scale")]["change_1"] == pytest.approx(1.5)
     with pytest.raises(ParameterError, match="carcass_thickness_scale"):
         adjust_cards(cards, {"carcass_thickness_scale": -1.0})
+    # the lugs alone (card 1): under tread and shoulder keep the tread factor only
+    lugs = adjust_cards(cards, {"lug_rubber_modulus_scale": 0.4,
+                                "tread_rubber_modulus_scale": 1.5})
+    assert lugs[1]["C10_Pa"] == pytest.approx(0.6 * cards[1]["C10_Pa"])
+    assert lugs[1]["C01_Pa"] == pytest.approx(0.6 * cards[1]["C01_Pa"])
+    assert lugs[2]["C10_Pa"] == pytest.approx(1.5 * cards[2]["C10_Pa"])
+    assert lugs[3]["C01_Pa"] == pytest.approx(1.5 * cards[3]["C01_Pa"])
+    assert cal.PARAMETER_BOUNDS["lug_rubber_modulus_scale"] == (0.25, 2.0)
 
 
 def test_calibration_stays_inside_the_parameter_bounds():
