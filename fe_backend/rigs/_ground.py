@@ -33,8 +33,6 @@ class GroundSession:
         self.rim_velocity = np.zeros(6)
         self.rim_load = np.zeros(6)
         self.load_fn = None  # optional t_s -> (6,) added to rim_load
-        self.servo = None  # LoadServo holding the vertical ground force (hold_load)
-        self.settled = None
         model = tire.explicit_model(pressure_Pa=smooth_ramp(pressure_Pa, inflation_s),
                                     alpha_all_per_s=inflation_alpha_per_s,
                                     rim_fixed=(True,) * 6,
@@ -91,53 +89,6 @@ class GroundSession:
         self.runs.append(res)
         return res
 
-    def hold_load(self, load_N: float, tau_s: float = 0.01, stiffness_N_per_m: float = 3e5,
-                  filter_s: float = 2e-3) -> None:
-        """From now on hold the vertical ground force at ``load_N`` (N) with the rim's
-        prescribed vertical speed (:class:`LoadServo`; updated at every output of the later
-        stages :meth:`settle`, :meth:`drive`): the quasi-static equivalent of the study's
-        dead vertical load, without the free rim's vertical ringing."""
-        self.servo = LoadServo(load_N, lambda: float(self.ground_force()[2]), tau_s=tau_s,
-                               stiffness_N_per_m=stiffness_N_per_m, filter_s=filter_s)
-
-    def _servo(self, sv) -> None:
-        if self.servo is not None:
-            self.rim_velocity[2] = self.servo.velocity(sv.t)
-
-    def _servo_only(self, sv) -> bool:
-        """A ``stop_when`` that only updates the servo (never stops)."""
-        self._servo(sv)
-        return False
-
-    def settle(self, tolerance_1: float = 0.01, window_s: float = 5e-3, max_s: float = 0.1,
-               output_interval_s: float = 5e-4):
-        """With :meth:`hold_load` on, wait until the ground force's mean over the last
-        ``window_s`` (s) is within ``tolerance_1`` of the load (at most ``max_s``). Returns
-        the run; ``self.settled`` says whether it converged."""
-        if self.servo is None:
-            raise RuntimeError("settle: call hold_load first")
-        s = self.solver
-        t0 = s.t
-        buf = []
-        state = {"ok": False}
-        n = max(1, int(round(window_s / min(output_interval_s, 10 * s.dt))))
-
-        def stop(sv):
-            self._servo(sv)
-            buf.append(float(self.ground_force()[2]))
-            if len(buf) >= n and sv.t - t0 >= window_s:
-                mean = float(np.mean(buf[-n:]))
-                state["ok"] = abs(mean / self.servo.load_N - 1.0) <= tolerance_1
-            return state["ok"]
-
-        res = s.run(t0 + max_s, output_interval_s=min(output_interval_s, 10 * s.dt),
-                    probes={"ground_fz_N": lambda sv: float(self.ground_force()[2])},
-                    stop_when=stop)
-        self.rim_velocity[2] = 0.0
-        self.settled = state["ok"]
-        self.runs.append(res)
-        return res
-
     def to_load_control(self, load_N: float) -> None:
         """Free the rim's vertical dof and hold it with the constant load ``load_N`` (down)."""
         self.solver.body.fixed[2] = False
@@ -177,8 +128,7 @@ class GroundSession:
         # inclined): measure it at rest and count the applied force from it, as a force-
         # controlled test counts from the free wheel's equilibrium
         pre = s.run(s.t + baseline_s, output_interval_s=min(output_interval_s, 10 * s.dt),
-                    probes={"f_N": lambda sv: -sign * float(self.ground_force()[axis])},
-                    stop_when=self._servo_only)
+                    probes={"f_N": lambda sv: -sign * float(self.ground_force()[axis])})
         self.runs.append(pre)
         f0 = float(np.mean(pre.history["f_N"])) if len(pre.history["f_N"]) else 0.0
         self.drive_baseline_N = f0
@@ -191,7 +141,6 @@ class GroundSession:
             return -sign * float(self.ground_force()[axis]) - f0
 
         def stop(sv):
-            self._servo(sv)
             # the contact force of a meshed tread chatters (nodes entering and leaving
             # contact); the stop test uses its exponential moving average over filter_s
             w = min(1.0, (sv.t - state["t"]) / filter_s)
@@ -214,8 +163,6 @@ class GroundSession:
         res = s.run(t0 + max_s + hold_s, output_interval_s=min(output_interval_s, 10 * s.dt),
                     probes=probes, stop_when=stop)
         self.rim_velocity[axis] = 0.0
-        if self.servo is not None:
-            self.rim_velocity[2] = 0.0
         self.runs.append(res)
         return res, state["t_stop"]
 
@@ -227,8 +174,6 @@ class GroundSession:
         s = self.solver
         s.body.fixed[axis] = False
         self.rim_load[axis] = 0.0
-        self.servo = None
-        self.rim_velocity[2] = 0.0
         probes = {"displacement_m": lambda sv: sign * (self.rim_position(axis) - x0_m),
                   "force_N": lambda sv: 0.0,
                   "ground_fx_N": lambda sv: float(self.ground_force()[0]),
@@ -285,52 +230,11 @@ def press_until_load(solver: ExplicitSolver, rim_velocity: np.ndarray, force_z, 
     return res, state["done"]
 
 
-class LoadServo:
-    """Hold a measured force at a target with a prescribed speed: ``v = -(F_target -
-    F_filtered) / (k tau)`` (m/s, downwards positive force error presses further).
-
-    With the force proportional to the travel (``F = k z``) the error decays as
-    ``exp(-t / tau)``; ``F_filtered`` is the force's exponential moving average over
-    ``filter_s`` (s), against contact chatter (``filter_s`` well below ``tau_s`` keeps the loop
-    stable). ``stiffness_N_per_m`` is an estimate of the tire's vertical stiffness: an error
-    in it only scales the time constant.
-    """
-
-    def __init__(self, load_N: float, force, *, tau_s: float = 0.01,
-                 stiffness_N_per_m: float = 3e5, filter_s: float = 2e-3):
-        for name, v in (("load_N", load_N), ("tau_s", tau_s),
-                        ("stiffness_N_per_m", stiffness_N_per_m), ("filter_s", filter_s)):
-            if not (np.isfinite(v) and v > 0):
-                raise ValueError(f"LoadServo.{name} must be a positive number, got {v!r}")
-        self.load_N, self.force = float(load_N), force
-        self.tau_s, self.k, self.filter_s = float(tau_s), float(stiffness_N_per_m), float(filter_s)
-        self.ema = None
-        self.t = None
-
-    def velocity(self, t_s: float) -> float:
-        """Vertical rim speed (m/s, +z up) to prescribe until the next update at ``t_s``."""
-        f = self.force()
-        if self.ema is None:
-            self.ema = f
-        else:
-            w = min(1.0, (t_s - self.t) / self.filter_s)
-            self.ema += w * (f - self.ema)
-        self.t = t_s
-        return -(self.load_N - self.ema) / (self.k * self.tau_s)
-
-
 def pressed_session(rig, tire: TireFEModel) -> GroundSession:
     """A :class:`GroundSession` on ``tire`` built from a rigid-ground rig's fields (pressure,
     ``friction_1``, inflation and settle phases and damping, sidewall damping, target step,
     threads), inflated and pressed to ``rig.load_N`` at ``rig.press_speed_m_per_s``: the
-    common start of the lateral and longitudinal rigs.
-
-    With ``rig.vertical_control == "load"`` (a rig without the field: ``"position"``), the
-    vertical ground force is then held at the load by :class:`LoadServo` for the rest of the
-    test (:meth:`GroundSession.hold_load`; time constant ``rig.load_servo_tau_s``, default
-    10 ms) after settling within 1 % (:meth:`GroundSession.settle`, at most
-    ``rig.settle_load_max_s``, default 0.1 s): the study's dead vertical load. With
-    ``"position"`` the rim stays at the height where the press stopped."""
+    common start of the lateral and longitudinal rigs."""
     sess = GroundSession(tire, rig.pressure_Pa, friction=rig.friction_1,
                          inflation_s=rig.inflation_s, settle_s=rig.settle_s,
                          inflation_alpha_per_s=rig.inflation_alpha_per_s,
@@ -338,13 +242,6 @@ def pressed_session(rig, tire: TireFEModel) -> GroundSession:
                          target_dt_s=rig.target_dt_s, threads=rig.threads)
     sess.inflate()
     sess.press(rig.load_N, speed_m_per_s=rig.press_speed_m_per_s)
-    control = getattr(rig, "vertical_control", "position")
-    if control == "load" and sess.reached_load:
-        sess.hold_load(rig.load_N, tau_s=getattr(rig, "load_servo_tau_s", 0.01))
-        sess.settle(max_s=getattr(rig, "settle_load_max_s", 0.1))
-    elif control not in ("load", "position"):
-        raise ValueError(f"{type(rig).__name__}.vertical_control must be 'load' or "
-                         f"'position', got {control!r}")
     return sess
 
 

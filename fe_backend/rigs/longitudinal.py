@@ -13,11 +13,9 @@ Procedure here (times in s, defaults in brackets):
    ``inflation_alpha_per_s`` [150 1/s] on all nodes), place the ground ``gap_m`` [0.5 mm]
    under the tread, put the study's sidewall damping in place (Table 3-5).
 2. Press the rim down at ``press_speed_m_per_s`` [0.25 m/s] until the ground force reaches
-   ``load_N`` [5898 N] (:func:`fe_backend.rigs._ground.press_until_load`); with
-   ``vertical_control="position"`` [default] the rim then stays at that height (the ground
-   force is recorded, ``ground_fz_N``: within 1 % of the load on ``coarse``, 8 % low on
-   ``standard`` over the hold, see below); with ``"load"`` a servo on the rim height brings
-   the ground force within 1 % of the load and holds it there through the drive and hold.
+   ``load_N`` [5898 N] (:func:`fe_backend.rigs._ground.press_until_load`); the rim then stays
+   at that height (the ground force is recorded, ``ground_fz_N``: within 1 % of the load on
+   ``coarse``, 8 % low on ``standard`` over the hold, see below).
 3. Baseline: the rim is held for 5 ms; the mean longitudinal ground force (the inclined lugs
    leave some on the pressed tire) is the zero of the applied force.
 4. Displacement control: the rim (all rotations held: no spin) moves along +x at a speed rising
@@ -62,7 +60,10 @@ Coulomb limit on either mesh at the end of the hold; the contact share is 6 % of
 compliance on ``standard``). Part of it is the rig: with the rim height fixed where the press
 first saw 5898 N, the ground force rises after the stop (6216 / 6083 N at the drive start)
 and falls while the rim is driven and the lugs lean (5885 / 5444 N over the hold, -0.2 /
--7.7 %): ``vertical_control="load"`` holds it at the load. Most of it is the tread share (x1.57)
+-7.7 %). A servo on the rim height (speed ``-(L - F_avg) / (k tau)``, tau 10 ms, force
+averaged over 2 ms) settled within 1 % but went unstable while driving on ``coarse`` (the
+ground force swung 0-27 kN): not shipped; a force-held rim needs a slower or damped loop. Most
+of it is the tread share (x1.57)
 and it follows the lug discretisation, which changes in kind between the presets: the lug
 cells are the tread cells whose centres fall inside each lug's 139 x 25 mm parallelogram
 (34 deg), so a ``coarse`` lug is two 1 x 2-cell blocks (27.6 mm along x, 68 mm across, not
@@ -111,15 +112,6 @@ class LongitudinalStiffnessRig:
     threads : int, optional
     baseline_s : float (s), default 0.005
         Rest before the drive over which the ground force's zero is taken.
-    vertical_control : ``"position"`` (default) or ``"load"``
-        ``"load"``: after the press the vertical ground force is brought to ``load_N``
-        within 1 % and held there through the drive and hold by a servo on the rim height
-        (:class:`fe_backend.rigs._ground.LoadServo`, time constant ``load_servo_tau_s``
-        [0.01 s]; settling at most ``settle_load_max_s`` [0.1 s]): the study's dead load.
-        ``"position"``: the rim stays at the height where the press first saw the load
-        (the ground force then drifts with the contact's transient: up to 8 % low on the
-        ``standard`` mesh).
-    load_servo_tau_s, settle_load_max_s : float (s), defaults 0.01, 0.1
     """
 
     pressure_Pa: float = 193e3
@@ -140,9 +132,6 @@ class LongitudinalStiffnessRig:
     output_interval_s: float = 5e-4
     threads: int | None = None
     baseline_s: float = 0.005
-    vertical_control: str = "position"
-    load_servo_tau_s: float = 0.01
-    settle_load_max_s: float = 0.1
 
     AXIS = 0
     KIND = "longitudinal_stiffness"
@@ -156,10 +145,6 @@ class LongitudinalStiffnessRig:
         if not (math.isfinite(self.release_s) and self.release_s >= 0):
             raise ValueError(f"{type(self).__name__}.release_s must be >= 0 (s), "
                              f"got {self.release_s!r}")
-        if self.vertical_control not in ("load", "position"):
-            raise ValueError(f"{type(self).__name__}.vertical_control must be 'load' or "
-                             f"'position', got {self.vertical_control!r}")
-        _check_positive(self, ("load_servo_tau_s", "settle_load_max_s"))
         if not (math.isfinite(self.speed_m_per_s) and self.speed_m_per_s != 0):
             raise ValueError(f"{type(self).__name__}.speed_m_per_s must be a non-zero number "
                              f"(m/s; negative drives towards -x), got {self.speed_m_per_s!r}")
@@ -221,7 +206,6 @@ def tangential_result(rig, tire: TireFEModel) -> dict:
            "wall_s": sum(r.wall_s for r in sess.runs),
            "energy_balance_error_1": sess.energy_balance_error(),
            "reached_load": sess.reached_load, "reached_force": reached,
-           "settled_load": sess.settled,
            "mass_scaling": s.mass_scaling, "threads": s.threads,
            "displacement_hold_m": x_hold, "force_hold_N": f_hold,
            "ground_fz_hold_N": fz_hold, "force_baseline_N": sess.drive_baseline_N,
