@@ -701,7 +701,8 @@ _CARD_FIELDS = {"shear_modulus_Pa": ("G", 1e-6, "MPa"), "bulk_modulus_Pa": ("K",
                 "cohesion_Pa": ("c", 1e-3, "kPa"), "friction_angle_rad": ("phi", None, "deg"),
                 "dilatancy_angle_rad": ("psi", None, "deg"),
                 "cap_pressure_Pa": ("cap p_c0", 1e-3, "kPa"),
-                "cap_modulus_Pa": ("cap H", 1e-3, "kPa"), "cap_exponent_1": ("cap m", 1.0, "")}
+                "cap_modulus_Pa": ("cap H", 1e-3, "kPa"), "cap_law": ("cap law", "text", ""),
+                "cap_exponent_1": ("cap m", 1.0, ""), "cap_locking_strain_1": ("cap W", 1.0, "")}
 
 
 def _card_moves(a: dict, b: dict) -> str:
@@ -709,6 +710,10 @@ def _card_moves(a: dict, b: dict) -> str:
     out = []
     for key, (name, scale, unit) in _CARD_FIELDS.items():
         va, vb = a.get(key), b.get(key)
+        if scale == "text":
+            if va != vb:
+                out.append(f"{name} {va or 'none'} -> {vb or 'none'}")
+            continue
         if va == vb or (va is not None and vb is not None and math.isclose(va, vb,
                                                                            rel_tol=1e-9)):
             continue
