@@ -22,7 +22,6 @@ Holm, I.C. (1969). Multi-pass behaviour of pneumatic tires. J. Terramechanics 6(
 
 from __future__ import annotations
 
-import csv
 import math
 import time
 from dataclasses import asdict, dataclass, field
@@ -171,23 +170,16 @@ def run_multipass(tire, card, settings: MultipassSettings | None = None, *,
 
 
 def measured_multipass() -> list:
-    """The measured rolling-resistance coefficients (``multipass_rrc_measured.csv``) as
+    """The measured rolling-resistance coefficients (``multipass_rrc_measured.csv``, read
+    and checked by :func:`identify.diagnose.multipass.read_multipass`) as
     ``[{"load_N", "pressure_Pa", "pass", "rrc"}]`` (passes 1-2 at 2, 3, 4 kN, 193 kPa)."""
-    from rigidring.errors import DataFileError
+    from identify.diagnose.multipass import read_multipass
     from rigidring.reference import data_path
 
-    path = data_path("multipass_rrc_measured.csv")
-    rows = []
-    with open(path, newline="") as fh:
-        for i, row in enumerate(csv.DictReader(fh), start=2):
-            try:
-                rows.append({"load_N": float(row["load_N"]),
-                             "pressure_Pa": 1e3 * float(row["pressure_kPa"]),
-                             "pass": int(row["pass"]), "rrc": float(row["rrc_measured"])})
-            except (KeyError, TypeError, ValueError) as exc:
-                raise DataFileError(path, f"expected numbers in load_N, pressure_kPa, pass, "
-                                    f"rrc_measured ({exc})", row=i) from None
-    return rows
+    cols = read_multipass(data_path("multipass_rrc_measured.csv"))
+    return [{"load_N": float(w), "pressure_Pa": 1e3 * float(p), "pass": int(k), "rrc": float(r)}
+            for w, p, k, r in zip(cols["load_N"], cols["pressure_kPa"], cols["pass"],
+                                  cols["rrc_measured"])]
 
 
 def multipass_result(sim: dict, measured: list | None = None) -> dict:
