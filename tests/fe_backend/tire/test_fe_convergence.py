@@ -1,4 +1,5 @@
-"""Mesh convergence of the FE tire's vertical stiffness (issue #4 acceptance; slow)."""
+"""Mesh convergence of the FE tire's vertical stiffness (issue #4 acceptance) and of its
+longitudinal tread stiffness k_cx (slow)."""
 
 from __future__ import annotations
 
@@ -43,3 +44,30 @@ def test_coarse_and_standard_vertical_stiffness_differ_by_less_than_10_percent()
     for key in ("k_tot_rig_fit_N_per_m", "k_tot_secant_N_per_m"):
         assert c[key] == pytest.approx(s[key], rel=0.10), key
     assert c["k_tot_N_per_m"] == pytest.approx(s["k_tot_N_per_m"], rel=0.15)
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, raises=AssertionError,
+                   reason="k_cx is not mesh-converged: coarse 199.7 vs standard 124.1 N/mm "
+                          "(-38 %), measured 13 Dec 2026; the tread share (carcass to contact "
+                          "surface) falls 234 -> 149 N/mm and the sidewall share 1601 -> 1182: "
+                          "the staircase lug discretisation (coarse lugs are two edge-linked "
+                          "1 x 2 cell blocks, standard lugs 4-row staircases; see "
+                          "fe_backend.rigs.longitudinal)")
+def test_kcx_coarse_and_standard_differ_by_less_than_10_percent():
+    """Longitudinal tread stiffness at the study's validation condition (193 kPa, 5898 N,
+    1500 N at the rim, rim locked; 10 us mass scaling, selectively integrated lugs) on the
+    ``coarse`` and ``standard`` meshes (examples/fe_convergence.py --kcx).
+
+    A converged discretisation gives the same static stiffness on both meshes within the
+    10 % the issue accepts for the vertical stiffness; both runs close their energy balance
+    within 2 % and reach the force. The series split (rim to carcass under the contact, to
+    the tread surface, to the ground) is printed for the record (pytest -s). (About 40 min
+    on a loaded machine, 1 thread.)"""
+    res = _load().main_kcx(("coarse", "standard"), threads=1)
+    print(json.dumps(res, default=float))
+    c, s = res["by_mesh"]["coarse"], res["by_mesh"]["standard"]
+    for r in (c, s):
+        assert r["energy_balance_error_1"] < 0.02
+        assert r["force_N"] == pytest.approx(1500.0, rel=0.05)
+    assert c["k_N_per_m"] == pytest.approx(s["k_N_per_m"], rel=0.10)
