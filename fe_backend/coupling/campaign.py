@@ -17,6 +17,7 @@ The tire kernels run on one thread. Beds are cached (``RIGIDRING_BED_CACHE``).
 
 from __future__ import annotations
 
+import math
 from dataclasses import fields, replace
 from typing import Mapping
 
@@ -157,8 +158,6 @@ def stick_lateral_force(lateral_force_N: float, load_N: float,
     """Lateral load (N) of a stiffness test at vertical load ``load_N`` (N): the rig's
     ``lateral_force_N`` (N), or :data:`STICK_FRACTION` of the friction limit
     ``tan(friction_angle_deg) load_N`` where that is smaller."""
-    import math
-
     limit = math.tan(math.radians(friction_angle_deg)) * load_N
     return float(min(lateral_force_N, STICK_FRACTION * limit))
 
