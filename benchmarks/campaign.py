@@ -31,7 +31,8 @@ same load and pressure if there is one, else the mean of that kind's measurement
 ``basis``); ``--task-seconds KIND=SECONDS`` gives or overrides a kind's time (e.g. a coupled
 test measured outside a campaign); ``--task-scale KIND=FACTOR`` multiplies a kind's measured
 times (e.g. the measured CPU ratio of a shorter bed for that test to the stored run). The wall time is the makespan of the runner's schedule
-replayed on ``--jobs`` workers (tasks taken in the runner's submission order, each by the
+replayed on ``--jobs`` workers (tasks taken in the runner's submission order, most expensive
+first by the preset's ``cost_s``, each by the
 first free worker, as the process pool does) plus ``--post-s``: identification and report, and
 a stale Numba cache's compilation if the measured tasks ran on a warm one::
 
@@ -107,8 +108,10 @@ def estimate(campaign, measured: list, overrides: dict, jobs: int, post_s: float
     for kind, load, pres, sec in measured:
         exact.setdefault((kind, load, pres), []).append(sec)
         by_kind.setdefault(kind, []).append(sec)
+    from rigidring.campaign.runner import submission_order
+
     rows, basis, missing = [], {}, []
-    for t in campaign.unique_tasks():
+    for t in submission_order(campaign.unique_tasks()):
         c = t.inputs["condition"]
         key = (t.kind, float(c["load_N"]), float(c["pressure_Pa"]))
         if t.kind in overrides:

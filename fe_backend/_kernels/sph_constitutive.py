@@ -73,8 +73,8 @@ from rigidring._jit import njit_parallel, njit_serial, prange
 
 __all__ = ["CAP_POWER", "CAP_EXPONENTIAL", "CAP_DIMAGGIO_SANDLER", "CAP_LAW_CODES",
            "dp_return", "cap_pressure", "cap_slope", "cap_return", "update_stress",
-           "update_stress_cap", "artificial_stress", "eig_sym3", "mc_return",
-           "mc_principal_return", "mohr_coulomb_constants", "update_stress_mc"]
+           "update_stress_cap", "artificial_stress", "tension_part_sym3", "eig_sym3",
+           "mc_return", "mc_principal_return", "mohr_coulomb_constants", "update_stress_mc"]
 
 
 @njit_serial
@@ -364,12 +364,110 @@ def eig_sym3(a00, a11, a22, a01, a02, a12):
     return lam, q
 
 
+@njit_serial
+def _eigvec_sym3(a00, a11, a22, a01, a02, a12, lam):
+    """Unit eigenvector (3 floats) of the symmetric matrix for its simple eigenvalue ``lam``
+    (the largest cross product of two rows of A - lam I), and its squared length before
+    normalisation (0 or tiny where ``lam`` is not simple: the caller falls back)."""
+    r00 = a00 - lam
+    r11 = a11 - lam
+    r22 = a22 - lam
+    # rows (r00, a01, a02), (a01, r11, a12), (a02, a12, r22)
+    c0 = a01 * a12 - a02 * r11
+    c1 = a02 * a01 - r00 * a12
+    c2 = r00 * r11 - a01 * a01
+    n = c0 * c0 + c1 * c1 + c2 * c2
+    e0 = a01 * r22 - a02 * a12
+    e1 = a02 * a02 - r00 * r22
+    e2 = r00 * a12 - a01 * a02
+    ne = e0 * e0 + e1 * e1 + e2 * e2
+    if ne > n:
+        c0, c1, c2, n = e0, e1, e2, ne
+    e0 = r11 * r22 - a12 * a12
+    e1 = a12 * a02 - a01 * r22
+    e2 = a01 * a12 - r11 * a02
+    ne = e0 * e0 + e1 * e1 + e2 * e2
+    if ne > n:
+        c0, c1, c2, n = e0, e1, e2, ne
+    if n <= 0.0:
+        return 0.0, 0.0, 0.0, 0.0
+    inv = 1.0 / math.sqrt(n)
+    return c0 * inv, c1 * inv, c2 * inv, n
+
+
+@njit_serial
+def tension_part_sym3(a00, a11, a22, a01, a02, a12):
+    """Positive part sum_{lam_k > 0} lam_k v_k v_k^T of a symmetric 3x3 matrix (6 Voigt floats,
+    order 00, 11, 22, 01, 02, 12) and the number of positive eigenvalues.
+
+    Eigenvalues in closed form (Smith 1961: trigonometric roots of the characteristic
+    cubic); with one positive root the part is lam_1 v_1 v_1^T, with two it is
+    A - lam_3 v_3 v_3^T, so one eigenvector (cross product of two rows of A - lam I) is
+    enough, and its eigenvalue is refined by the Rayleigh quotient (the closed-form roots
+    lose digits next to a double root). No allocation; a double root where an eigenvector is
+    needed (rare: a vanishing gap) falls back to :func:`eig_sym3`."""
+    p1 = a01 * a01 + a02 * a02 + a12 * a12
+    q = (a00 + a11 + a22) / 3.0
+    d0 = a00 - q
+    d1 = a11 - q
+    d2 = a22 - q
+    p2 = d0 * d0 + d1 * d1 + d2 * d2 + 2.0 * p1
+    if p2 <= 1e-30 * q * q:  # isotropic
+        if q > 0.0:
+            return a00, a11, a22, a01, a02, a12, 3
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0
+    pp = math.sqrt(p2 / 6.0)
+    inv = 1.0 / pp
+    b00 = d0 * inv
+    b11 = d1 * inv
+    b22 = d2 * inv
+    b01 = a01 * inv
+    b02 = a02 * inv
+    b12 = a12 * inv
+    r = 0.5 * (b00 * (b11 * b22 - b12 * b12) - b01 * (b01 * b22 - b12 * b02)
+               + b02 * (b01 * b12 - b11 * b02))
+    r = min(1.0, max(-1.0, r))
+    phi = math.acos(r) / 3.0
+    l1 = q + 2.0 * pp * math.cos(phi)
+    l3 = q + 2.0 * pp * math.cos(phi + 2.0 * math.pi / 3.0)
+    l2 = 3.0 * q - l1 - l3
+    if l1 <= 0.0:
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0
+    if l3 > 0.0:
+        return a00, a11, a22, a01, a02, a12, 3
+    one = l2 <= 0.0
+    lam = l1 if one else l3
+    v0, v1, v2, nv = _eigvec_sym3(a00, a11, a22, a01, a02, a12, lam)
+    if nv <= 1e-16 * p2 * p2:  # no simple root to take a vector from
+        vals, vecs = eig_sym3(a00, a11, a22, a01, a02, a12)
+        t = np.zeros(6)
+        npos = 0
+        for k in range(3):
+            if vals[k] > 0.0:
+                npos += 1
+                t[0] += vals[k] * vecs[0, k] * vecs[0, k]
+                t[1] += vals[k] * vecs[1, k] * vecs[1, k]
+                t[2] += vals[k] * vecs[2, k] * vecs[2, k]
+                t[3] += vals[k] * vecs[0, k] * vecs[1, k]
+                t[4] += vals[k] * vecs[0, k] * vecs[2, k]
+                t[5] += vals[k] * vecs[1, k] * vecs[2, k]
+        return t[0], t[1], t[2], t[3], t[4], t[5], npos
+    lam = (v0 * (a00 * v0 + a01 * v1 + a02 * v2) + v1 * (a01 * v0 + a11 * v1 + a12 * v2)
+           + v2 * (a02 * v0 + a12 * v1 + a22 * v2))
+    if one:
+        return (lam * v0 * v0, lam * v1 * v1, lam * v2 * v2, lam * v0 * v1, lam * v0 * v2,
+                lam * v1 * v2, 1)
+    return (a00 - lam * v0 * v0, a11 - lam * v1 * v1, a22 - lam * v2 * v2,
+            a01 - lam * v0 * v1, a02 - lam * v0 * v2, a12 - lam * v1 * v2, 2)
+
+
 @njit_parallel
 def artificial_stress(n, sigma, rho, eps, rstress, has_r):
     """Monaghan (2000) artificial stress R (n, 6) (Pa m^6/kg^2) from ``sigma`` (n, 6) Pa and
     ``rho`` (n,) kg/m^3: in principal axes R'_k = -eps sigma'_k / rho^2 where sigma'_k > 0,
-    else 0, rotated back; ``has_r`` (n,) int8 is 1 where R is not zero. A Gershgorin test
-    skips the eigen-solve of compressive states."""
+    else 0, rotated back (-eps / rho^2 times the tension part of sigma,
+    :func:`tension_part_sym3`); ``has_r`` (n,) int8 is 1 where R is not zero. A Gershgorin
+    test skips the eigenvalues of compressive states."""
     for i in prange(n):
         s0 = sigma[i, 0]
         s1 = sigma[i, 1]
@@ -385,20 +483,15 @@ def artificial_stress(n, sigma, rho, eps, rstress, has_r):
                 rstress[i, k] = 0.0
             has_r[i] = 0
             continue
-        lam, q = eig_sym3(s0, s1, s2, s3, s4, s5)
+        t0, t1, t2, t3, t4, t5, npos = tension_part_sym3(s0, s1, s2, s3, s4, s5)
         c = -eps / (rho[i] * rho[i])
-        rp = np.zeros(3)
-        has_r[i] = 0
-        for k in range(3):
-            if lam[k] > 0.0:
-                rp[k] = c * lam[k]
-                has_r[i] = 1
-        rstress[i, 0] = q[0, 0] * q[0, 0] * rp[0] + q[0, 1] * q[0, 1] * rp[1] + q[0, 2] * q[0, 2] * rp[2]
-        rstress[i, 1] = q[1, 0] * q[1, 0] * rp[0] + q[1, 1] * q[1, 1] * rp[1] + q[1, 2] * q[1, 2] * rp[2]
-        rstress[i, 2] = q[2, 0] * q[2, 0] * rp[0] + q[2, 1] * q[2, 1] * rp[1] + q[2, 2] * q[2, 2] * rp[2]
-        rstress[i, 3] = q[0, 0] * q[1, 0] * rp[0] + q[0, 1] * q[1, 1] * rp[1] + q[0, 2] * q[1, 2] * rp[2]
-        rstress[i, 4] = q[0, 0] * q[2, 0] * rp[0] + q[0, 1] * q[2, 1] * rp[1] + q[0, 2] * q[2, 2] * rp[2]
-        rstress[i, 5] = q[1, 0] * q[2, 0] * rp[0] + q[1, 1] * q[2, 1] * rp[1] + q[1, 2] * q[2, 2] * rp[2]
+        has_r[i] = 1 if npos > 0 else 0
+        rstress[i, 0] = c * t0
+        rstress[i, 1] = c * t1
+        rstress[i, 2] = c * t2
+        rstress[i, 3] = c * t3
+        rstress[i, 4] = c * t4
+        rstress[i, 5] = c * t5
 
 
 # ---- Mohr-Coulomb (hexagonal cone) --------------------------------------------------------

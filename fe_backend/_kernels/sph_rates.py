@@ -41,14 +41,14 @@ import math
 
 from rigidring._jit import njit_parallel, njit_serial, prange
 
-from .sph_kernel import wendland_norm
+from .sph_kernel import stress_weight, wendland_norm
 
 __all__ = ["pair_forces", "pair_velocity_gradient"]
 
 
 @njit_serial
 def _force_row(i, n_real, x, v, m, rho, sig_r, rstress, has_r, start, nbr, h, c0,
-               alpha, beta, n_exp, h2, support2, hinv, a_d, c_f, inv_wdp, dvdt, a_wall,
+               alpha, beta, weight_table, h2, support2, hinv, c_f, dvdt, a_wall,
                pair_j, pair_f, pair_n):
     """One destination row of :func:`pair_forces` (a serial function: Numba optimises it
     better than the same code written inside the ``prange`` loop). The row is looped
@@ -117,9 +117,7 @@ def _force_row(i, n_real, x, v, m, rho, sig_r, rstress, has_r, start, nbr, h, c0
         t1 -= pi_ij
         t2 -= pi_ij
         if hri != 0 or has_r[j] != 0:
-            q = 2.0 * (1.0 - t)
-            wq = a_d * t * t * t * t * (2.0 * q + 1.0)
-            fn = (wq * inv_wdp) ** n_exp
+            fn = stress_weight(t, weight_table)
             t0 += (rstress[i, 0] + rstress[j, 0]) * fn
             t1 += (rstress[i, 1] + rstress[j, 1]) * fn
             t2 += (rstress[i, 2] + rstress[j, 2]) * fn
@@ -148,7 +146,7 @@ def _force_row(i, n_real, x, v, m, rho, sig_r, rstress, has_r, start, nbr, h, c0
 
 @njit_parallel
 def pair_forces(n_real, x, v, m, rho, sig_r, rstress, has_r, start, nbr, h, c0,
-                alpha, beta, w_dp, n_exp, dvdt, a_wall, pair_j, pair_f, pair_n):
+                alpha, beta, weight_table, dvdt, a_wall, pair_j, pair_f, pair_n):
     """Fill ``dvdt`` (m/s^2, without gravity) and ``a_wall`` (m/s^2 from wall ghosts) of the
     first ``n_real`` particles, and the in-support pairs ``pair_j`` (uint32), ``pair_f``
     (F(r_ij), 1/m^5, so grad_i W_ij = F x_ij) and their number per particle ``pair_n``.
@@ -157,17 +155,16 @@ def pair_forces(n_real, x, v, m, rho, sig_r, rstress, has_r, start, nbr, h, c0,
     sigma / rho^2 (Pa m^6/kg^2, from :func:`fe_backend._kernels.sph_boundary.update_sources`);
     ``rstress`` (n, 6) Pa m^6/kg^2; ``has_r`` (n,) int8, 1 where rstress is
     not zero; ``start``/``nbr`` the neighbour rows; ``h`` (m); ``c0`` sound speed (m/s);
-    ``alpha``, ``beta`` viscosity coefficients (1); ``w_dp`` = W(dp, h) (1/m^3); ``n_exp``
-    artificial-stress exponent (1)."""
+    ``alpha``, ``beta`` viscosity coefficients (1); ``weight_table`` the artificial-stress
+    weight f^n = (W(r) / W(dp))^n tabulated by
+    :func:`fe_backend._kernels.sph_kernel.stress_weight_table`."""
     h2 = h * h
     support2 = 4.0 * h2
     hinv = 1.0 / h
-    a_d = wendland_norm(h)
-    c_f = -5.0 * a_d / h2
-    inv_wdp = 1.0 / w_dp
+    c_f = -5.0 * wendland_norm(h) / h2
     for i in prange(n_real):
         _force_row(i, n_real, x, v, m, rho, sig_r, rstress, has_r, start, nbr, h,
-                   c0, alpha, beta, n_exp, h2, support2, hinv, a_d, c_f, inv_wdp, dvdt,
+                   c0, alpha, beta, weight_table, h2, support2, hinv, c_f, dvdt,
                    a_wall, pair_j, pair_f, pair_n)
 
 

@@ -177,7 +177,8 @@ class SPHSolver:
         self.alpha_phi, self.alpha_psi, self.k_c = card.drucker_prager()
         self._mc = kc.mohr_coulomb_constants(card.cohesion, card.friction_angle,
                                              card.dilatancy_angle)
-        self.w_dp = kw.wendland_w(s.spacing, self.h)
+        self._stress_weight = kw.stress_weight_table(s.spacing / self.h,
+                                                     s.artificial_stress_exponent)
         skin = s.skin_ratio * s.spacing
         self.r_search = 2.0 * self.h + skin
         self.grid = CellGrid(box.lo, box.hi, self.r_search)
@@ -282,9 +283,8 @@ class SPHSolver:
         nl = self.neighbours
         kr.pair_forces(self.n, self.x, self.v, self.m, self.rho, self._sig_r,
                        self.rstress, self._has_r, nl.start, nl.nbr, self.h, self.c0,
-                       s.alpha_viscosity, s.beta_viscosity, self.w_dp,
-                       s.artificial_stress_exponent, self.dvdt, self.a_wall, self._pair_j,
-                       self._pair_f, self._pair_n)
+                       s.alpha_viscosity, s.beta_viscosity, self._stress_weight, self.dvdt,
+                       self.a_wall, self._pair_j, self._pair_f, self._pair_n)
         self._lap("pair_forces")
 
     def compute_velocity_gradient(self) -> None:

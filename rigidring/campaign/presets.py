@@ -44,6 +44,11 @@ none of them), e.g. an expensive coupled test at the middle condition of a cheap
 outputs then exist at those conditions only, so map them to ``"report:<name>"`` (a derived
 table keeps only the columns every condition has).
 
+Optional per test: ``cost_s``, the expected compute time (s, one core) of one of its tasks.
+It only orders the submission (the most expensive tasks first, so that a long task does not
+start last and leave the other workers idle at the end); it is not part of any store key and
+results do not depend on it. Default 0 (preset order).
+
 Optional ``pending``: tests the preset is meant to have whose simulator does not exist yet,
 ``[{"kind": ..., "ground": ..., "simulate": "<dotted name to come>", "reason": "..."}]``. They
 are never run or faked: the campaign definition and the report list them as not available.
@@ -81,6 +86,7 @@ class TestSpec:
     identify_options: dict = field(default_factory=dict)
     varies_with: tuple = ("load", "pressure")
     only_at: tuple = ()
+    cost_s: float = 0.0
 
     def runs_at(self, load_N: float, pressure_Pa: float) -> bool:
         """Whether the test runs at this condition of the grid (see ``only_at``)."""
@@ -115,6 +121,8 @@ class Preset:
 def _test_dict(t: TestSpec) -> dict:
     d = {**t.__dict__, "varies_with": list(t.varies_with)}
     d.pop("only_at")
+    if not t.cost_s:
+        d.pop("cost_s")
     if t.only_at:
         d["only_at"] = [{"load_N": a, "pressure_Pa": b} for a, b in t.only_at]
     return d
@@ -209,12 +217,18 @@ def load_preset(name_or_path) -> Preset:
             raise DataFileError(p, f"{where}.only_at: expected a list of conditions "
                                 "{\"load_N\": N, \"pressure_Pa\": Pa} (positive numbers), got "
                                 f"{only!r}", column=f"{where}.only_at")
+        cost = t.get("cost_s", 0.0)
+        if isinstance(cost, bool) or not isinstance(cost, (int, float)) or not (
+                math.isfinite(cost) and cost >= 0):
+            raise DataFileError(p, f"{where}.cost_s: expected the expected compute time of one "
+                                f"task in seconds (a number >= 0), got {cost!r}",
+                                column=f"{where}.cost_s")
         specs.append(TestSpec(kind, t["ground"], t["simulate"], dict(t.get("rig", {})),
                               t["identify"], dict(t.get("identify_masses", {})),
                               dict(t["outputs"]), dict(t.get("identify_options", {})),
                               tuple(v for v in ("load", "pressure") if v in varies),
                               tuple((float(c["load_N"]), float(c["pressure_Pa"]))
-                                    for c in only)))
+                                    for c in only), float(cost)))
     pending = doc.get("pending", [])
     if not isinstance(pending, list):
         raise DataFileError(p, "'pending' must be a list of objects", column="pending")

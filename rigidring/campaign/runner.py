@@ -67,6 +67,7 @@ class TaskRef:
     pressure_Pa: float
     inputs: dict
     key: str
+    cost_s: float = 0.0
 
     @property
     def label(self) -> str:
@@ -162,7 +163,7 @@ class Campaign:
                             simulate=spec.simulate, rig=spec.rig,
                             preset_seed=self.preset.seed, code_version=self.code_version)
                         self._tasks.append(TaskRef(spec.kind, load, pres, inputs,
-                                                   input_hash(inputs)))
+                                                   input_hash(inputs), spec.cost_s))
         return list(self._tasks)
 
     def unique_tasks(self) -> list[TaskRef]:
@@ -240,6 +241,13 @@ def _watch_parent(parent: int) -> None:
 
 def _worker_init(parent: int) -> None:
     threading.Thread(target=_watch_parent, args=(parent,), daemon=True).start()
+
+
+def submission_order(tasks: list[TaskRef]) -> list[TaskRef]:
+    """``tasks`` in the order they are submitted: the most expensive first by their test's
+    ``cost_s`` (longest-processing-time first keeps the last task short, so that workers do
+    not idle at the end), ties in :meth:`Campaign.tasks` order."""
+    return sorted(tasks, key=lambda t: -t.cost_s)
 
 
 def _execute(todo: list[TaskRef], *, jobs: int, scheduler, log: logging.Logger):
@@ -356,6 +364,7 @@ def run_campaign(campaign: Campaign, *, jobs: int | None = None, scheduler=None,
                     todo.append(t)
                 else:
                     waiting.append(t)
+            todo = submission_order(todo)
             if todo:
                 log.info("running %d tasks (%s)", len(todo),
                          f"dask {scheduler}" if scheduler is not None else f"{jobs} local jobs")

@@ -11,7 +11,7 @@ import pytest
 from rigidring.campaign.presets import load_preset
 from rigidring.campaign.runner import Campaign, run_campaign
 from rigidring.errors import DataFileError
-from rigidring.store import code_fingerprint
+from rigidring.store import Store, code_fingerprint
 
 CODE = "test-" + code_fingerprint(("rigidring",))
 FE_KINDS = ["vertical_stiffness", "drum_cleat", "rotational_step_release",
@@ -352,3 +352,36 @@ def test_skipped_test_kinds_are_not_run_and_unknown_ones_are_named(tmp_path):
     with pytest.raises(CampaignError, match="every test"):
         Campaign("hlfs", "clayey_loam", "quick", tmp_path / "c",
                  skip=[t.kind for t in load_preset("quick").tests])
+
+
+def test_expensive_tests_are_submitted_first_and_cost_does_not_enter_the_keys(tmp_path):
+    """A test given a larger ``cost_s`` has its tasks submitted before the others (the runner's
+    submit events; longest-processing-time first), the store keys and the outputs are those of
+    the same preset without costs, and a malformed ``cost_s`` is refused naming the test."""
+    from rigidring.campaign.runner import submission_order
+
+    path = _preset_varying(tmp_path, ["load", "pressure"])
+    doc = json.loads(path.read_text())
+    plain = Campaign("hlfs", "clayey_loam", path, tmp_path / "plain", loads_N=[3000.0, 6000.0],
+                     pressures_Pa=[103e3], code_version=CODE)
+    doc["tests"][1]["cost_s"] = 120.0
+    costly = tmp_path / "costly.json"
+    costly.write_text(json.dumps(doc))
+    c = Campaign("hlfs", "clayey_loam", costly, tmp_path / "c", loads_N=[3000.0, 6000.0],
+                 pressures_Pa=[103e3], code_version=CODE)
+    assert [t.key for t in c.unique_tasks()] == [t.key for t in plain.unique_tasks()]
+    kind1 = doc["tests"][1]["kind"]
+    order = [t.kind for t in submission_order(c.unique_tasks())]
+    assert order == [kind1, kind1] + [k for k in order if k != kind1]
+    s = run_campaign(c, jobs=1, quiet=True, report=False)
+    assert not s.failed
+    submits = [e["kind"] for e in Store(tmp_path / "c" / "store").events()
+               if e["event"] == "submit"]
+    assert submits == order
+    assert load_preset(costly).as_dict()["tests"][1]["cost_s"] == 120.0
+    assert "cost_s" not in load_preset(path).as_dict()["tests"][1]
+    for bad in (-1.0, "slow", True):
+        doc["tests"][1]["cost_s"] = bad
+        costly.write_text(json.dumps(doc))
+        with pytest.raises(DataFileError, match=r"tests\[1\]\.cost_s: expected"):
+            load_preset(costly)
