@@ -40,8 +40,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from identify.signals import IdentificationError, check_series, free_decay
-from identify.slopes import (linear_range_slope, secant_stiffness, slip_ratio, slope_at_zero,
-                            window_slope)
+from identify.slopes import (linear_range_slope, secant_at_load, secant_stiffness, slip_ratio,
+                            slope_at_zero, window_slope)
 from identify.soil import bekker_fit, janosi_fit, mohr_coulomb_fit
 from identify.spectra import first_mode
 
@@ -371,7 +371,7 @@ def _step_release_procedure(name, t, load, response, mass, k_sym, c_sym, k_unit,
 
 
 def vertical_stiffness_ramp(deflection_m, force_N, *, load_window_fraction=None,
-                            load_window_N=None, deflection_window_m=None,
+                            load_window_N=None, deflection_window_m=None, at_load_N=None,
                             **kw) -> ProcedureResult:
     """Total vertical stiffness on rigid ground from a ramp load (Eq. 6-1).
 
@@ -380,8 +380,11 @@ def vertical_stiffness_ramp(deflection_m, force_N, *, load_window_fraction=None,
     for every record (mesh convergence, comparisons): ``load_window_fraction=(a, b)`` is the
     slope over loads ``a F_max .. b F_max`` of the loading branch (``F_max`` the largest
     force; e.g. ``(0.2, 1.0)``), ``load_window_N`` the same in newtons, ``deflection_window_m``
-    over a deflection range (:func:`identify.slopes.window_slope`). The study's literal
-    ``load / deflection`` at the largest load is given in ``details["k_tot_secant"]``.
+    over a deflection range (:func:`identify.slopes.window_slope`). ``at_load_N`` is the
+    study's Eq. 6-1 as its Table 6-1 applies it: the applied load over the deflection where
+    the force first reaches it (:func:`identify.slopes.secant_at_load`; in
+    :func:`from_record`, ``at_load_N="condition"`` takes the record's condition load). The
+    literal ``load / deflection`` at the largest load is given in ``details["k_tot_secant"]``.
 
     Parameters
     ----------
@@ -391,10 +394,12 @@ def vertical_stiffness_ramp(deflection_m, force_N, *, load_window_fraction=None,
         Window as fractions (1) of the largest force.
     load_window_N : (float, float), optional (N)
     deflection_window_m : (float, float), optional (m)
+    at_load_N : float, optional (N)
     """
     given = [n for n, v in (("load_window_fraction", load_window_fraction),
                             ("load_window_N", load_window_N),
-                            ("deflection_window_m", deflection_window_m)) if v is not None]
+                            ("deflection_window_m", deflection_window_m),
+                            ("at_load_N", at_load_N)) if v is not None]
     if len(given) > 1:
         raise IdentificationError(f"vertical_stiffness_ramp: give at most one window, got "
                                   f"{', '.join(given)}")
@@ -403,6 +408,17 @@ def vertical_stiffness_ramp(deflection_m, force_N, *, load_window_fraction=None,
             raise IdentificationError(f"vertical_stiffness_ramp: {sorted(kw)} apply to the "
                                       "automatic range, not to a fixed window")
         f = np.asarray(force_N, dtype=float)
+        if at_load_N is not None:
+            k, x_load = secant_at_load(deflection_m, f, float(at_load_N))
+            if not math.isfinite(k):
+                raise IdentificationError(f"vertical_stiffness_ramp: the force never reaches "
+                                          f"at_load_N = {float(at_load_N):g} N at a positive "
+                                          f"deflection (largest {np.max(f):g} N)")
+            return ProcedureResult(
+                "vertical_stiffness_ramp", {"k_tot": k}, {"k_tot": None}, {"k_tot": "N_per_m"},
+                {"window": "at_load_N", "at_load_N": float(at_load_N),
+                 "deflection_at_load_m": x_load, "equations": "6-1"}, (),
+                {"k_tot_secant": secant_stiffness(deflection_m, force_N)})
         if load_window_fraction is not None:
             try:
                 a, b = (float(load_window_fraction[0]), float(load_window_fraction[1]))
@@ -1048,6 +1064,11 @@ def from_record(record, kind: str | None = None, *, mass_kg: float | None = None
             raise IdentificationError(
                 f"{where}: option {opt!r} is not a setting of {name} (record kind {kind!r}); "
                 f"its settings: {', '.join(sorted(allowed)) or 'none'}")
+    if kind == "vertical_stiffness" and options.get("at_load_N") == "condition":
+        if "load_N" not in record.condition:
+            raise IdentificationError(f"{where}: at_load_N='condition' needs 'load_N' in the "
+                                      "sidecar's condition")
+        options = {**options, "at_load_N": float(record.condition["load_N"])}
     func = functools.partial(proc, **options) if options else proc
     if kind == "vertical_stiffness":
         return func(data["deflection"], data["force"])

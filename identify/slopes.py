@@ -24,6 +24,7 @@ from identify.signals import IdentificationError
 
 __all__ = [
     "SlopeResult",
+    "secant_at_load",
     "ols_line",
     "linear_range_slope",
     "window_slope",
@@ -417,3 +418,33 @@ def secant_stiffness(x, y) -> float:
     if x[i] == 0:
         raise IdentificationError("deflection is zero at the largest load")
     return float(y[i] / x[i])
+
+
+def secant_at_load(deflection_m, force_N, load_N: float) -> tuple[float, float]:
+    """The study's Eq. 6-1 on a loading curve: ``k_tot = load_N / x_load``, where ``x_load``
+    (m) is the deflection at which the force first reaches ``load_N`` (N), linearly
+    interpolated between the two samples around it. Returns ``(k_tot_N_per_m, x_load_m)``;
+    NaN for both if the force never reaches the load or the deflection there is not
+    positive. Unlike :func:`secant_stiffness` (largest force over its
+    deflection), it does not depend on how far the force overshoots the load before the rig
+    stops."""
+    x = np.asarray(deflection_m, dtype=float)
+    f = np.asarray(force_N, dtype=float)
+    if not (math.isfinite(load_N) and load_N > 0):
+        raise IdentificationError(f"secant_at_load: load_N must be > 0 (N), got {load_N!r}")
+    if x.shape != f.shape or x.ndim != 1:
+        raise IdentificationError("secant_at_load: deflection_m and force_N must be 1-D arrays of the "
+                         f"same length, got shapes {x.shape} and {f.shape}")
+    nan = float("nan")
+    hit = np.nonzero(f >= load_N)[0]
+    if hit.size == 0:
+        return nan, nan
+    i = int(hit[0])
+    if i == 0:
+        x_load = float(x[0])
+    else:
+        w = (load_N - f[i - 1]) / (f[i] - f[i - 1])
+        x_load = float(x[i - 1] + w * (x[i] - x[i - 1]))
+    if not x_load > 0:
+        return nan, nan
+    return load_N / x_load, x_load

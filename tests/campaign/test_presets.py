@@ -28,8 +28,8 @@ def test_fe_presets_cover_the_rigid_surface_and_soil_tests_and_name_the_missing_
     sidewall groups (k_tot with f and zeta for k_bz and k_vr; k_btheta, k_by, k_bgamma with
     their damping), the SPH plate sinkage and shear box (Bekker n, k_eq; Mohr-Coulomb c, phi
     and Janosi K, reported), on the 3 x 3 grid, and the coupled press of the FE tire into the
-    SPH bed (k_soil); k_tot uses one fixed window (20-100 % of the largest load) in every
-    preset, so meshes compare on one definition; the belt tests depend on the pressure only
+    SPH bed (k_soil); k_tot is the study's Eq. 6-1 at the condition's load in every preset
+    (the validation's definition), so meshes compare on one definition; the belt tests depend on the pressure only
     and the soil tests on neither; the shear box has at least 3 runs at 2 or more normal
     pressures within the study's 0-200 kPa; the tangential soil tests (slip, lateral on
     soil, cornering) run in every FE preset (quick: with cheaper settings, see
@@ -40,7 +40,7 @@ def test_fe_presets_cover_the_rigid_surface_and_soil_tests_and_name_the_missing_
     assert all(t.simulate.startswith("fe_backend.") for t in p.tests)
     assert len(p.loads_N) == 3 and len(p.pressures_Pa) == 3
     spec = {t.kind: t for t in p.tests}
-    assert spec["vertical_stiffness"].identify_options == {"load_window_fraction": [0.2, 1.0]}
+    assert spec["vertical_stiffness"].identify_options == {"at_load_N": "condition"}
     assert spec["drum_cleat"].outputs == {"f": "f", "zeta": "zeta_vertical"}
     for kind in FE_KINDS[2:5]:
         assert spec[kind].varies_with == ("pressure",)

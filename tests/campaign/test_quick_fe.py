@@ -39,7 +39,7 @@ def _row(path):
 
 
 def test_quick_campaign_fills_the_vertical_and_sidewall_groups(quick):
-    """Every test runs; the in-plane table holds k_tot (slope over 20-100 % of the load, in
+    """Every test runs; the in-plane table holds k_tot (Eq. 6-1 at the condition load, in
     the band of a 220/70B16 tire, 100-600 kN/m; measured 250), the first vertical mode (the
     study's drum-cleat range is 45-94 Hz; a 40-150 Hz band here) and its series split
     1/k_tot = 1/k_bz + 1/k_vr with k_bz + k_vr = m_b omega^2 (1e-9, m_b the FE tire mass),

@@ -115,15 +115,13 @@ def test_smoke_campaign_runs_every_test_then_resume_reruns_nothing(smoke):
     assert {p.name: p.read_bytes() for p in sorted((out / "tables").iterdir())} == tables
 
 
-def test_fe_vertical_stiffness_is_the_slope_over_the_stated_load_window(smoke):
-    """Eq. 6-1 on the tiny FE tire with the preset's fixed window, at each of the four
-    conditions: ``k_tot`` is the least-squares slope of ground force on deflection over
-    20-100 % of the largest load of the loading branch, so it equals that fit recomputed from
-    the record (1e-6), and lies in the band a 220/70B16 tire can have (100-600 kN/m; the study
-    measured about 250 kN/m). (Not asserted: a stiffer tire at the higher pressure. The tiny
-    24 x 8 mesh with its lower sidewall tied to the rim flange (fe_backend 6cf14a7) gives 459.6
-    kN/m at 103 kPa and 424.9 kN/m at 193 kPa at 6 kN, 139.3 and 238.1 kN/m at 3 kN; before
-    that change 240.2 and 442.7 kN/m at 6 kN.)"""
+def test_fe_vertical_stiffness_is_eq_6_1_at_the_condition_load(smoke):
+    """Eq. 6-1 on the tiny FE tire as the study's Table 6-1 applies it, at each of the four
+    conditions: ``k_tot`` is the condition's load over the rim deflection where the ground
+    force first reaches it, so it equals that ratio recomputed from the record (1e-9), and
+    lies in the band a 220/70B16 tire can have (100-600 kN/m; the study measured about
+    250 kN/m). (Not asserted: a stiffer tire at the higher pressure; the tiny 24 x 8 mesh is
+    far from converged.)"""
     out = smoke[0]
     rows = {(r["load_N"], r["pressure_Pa"]): r for r in _rows(out / "tables" / "identified.csv")}
     assert set(rows) == {(load, p) for load in LOADS for p in PRESSURES}
@@ -131,11 +129,9 @@ def test_fe_vertical_stiffness_is_the_slope_over_the_stated_load_window(smoke):
         k = row["k_tot_N_per_m"]
         rec = _record(out, "vertical_stiffness", load, p)
         d, f = rec.columns["deflection"], rec.columns["force"]
-        assert f.max() >= load
-        n = int(np.argmax(f)) + 1
-        sel = (f[:n] >= 0.2 * f.max()) & (f[:n] <= f.max())
-        k_fit = np.polyfit(d[:n][sel], f[:n][sel], 1)[0]
-        assert k == pytest.approx(k_fit, rel=1e-6)
+        i = int(np.flatnonzero(f >= load)[0])
+        x_load = d[i - 1] + (load - f[i - 1]) / (f[i] - f[i - 1]) * (d[i] - d[i - 1])
+        assert k == pytest.approx(load / x_load, rel=1e-9)
         assert 100e3 < k < 600e3
 
 

@@ -239,6 +239,32 @@ def test_vertical_ramp_fixed_load_window_is_one_definition_for_two_curves():
         P.vertical_stiffness_ramp(z, f, load_window_fraction=(0.5, 1.5))
 
 
+def test_vertical_ramp_secant_at_the_applied_load_is_eq_6_1():
+    """The study's Eq. 6-1 as its Table 6-1 applies it: load over the deflection where the
+    force first reaches it. On F = k1 z + k2 z^2 ramped past 6 kN (an overshooting rig) the
+    secant at 6 kN is 6000 / z(6000) to 1e-6 whatever the overshoot, through from_record
+    with the record's condition load too; a load never reached is refused."""
+    from rigidring.records import Record
+
+    k1, k2 = 200e3, 3e6
+    z6 = (-k1 + math.sqrt(k1**2 + 4 * k2 * 6000.0)) / (2 * k2)
+    for over in (1.0, 1.3):
+        z = np.linspace(0, over * z6, 700)
+        f = k1 * z + k2 * z**2
+        r = P.vertical_stiffness_ramp(z, f, at_load_N=6000.0)
+        assert r["k_tot"] == pytest.approx(6000.0 / z6, rel=1e-6)
+        assert r.settings["deflection_at_load_m"] == pytest.approx(z6, rel=1e-6)
+        rec = Record.from_columns("vertical_stiffness", {"t_s": z / 0.1 + 1e-3, "deflection_m": z,
+                                                         "force_N": f},
+                                  condition={"load_N": 6000.0, "pressure_Pa": 193e3},
+                                  source="tests")
+        assert P.from_record(rec, at_load_N="condition")["k_tot"] == r["k_tot"]
+    with pytest.raises(IdentificationError, match="never reaches at_load_N = 9000 N"):
+        P.vertical_stiffness_ramp(z, f, at_load_N=9000.0)
+    with pytest.raises(IdentificationError, match="at most one window"):
+        P.vertical_stiffness_ramp(z, f, at_load_N=6000.0, load_window_N=(1, 2))
+
+
 def test_from_record_passes_options_to_the_procedure_and_refuses_unknown_ones():
     """``from_record`` forwards procedure settings (a k_tot window; a step release's hold
     fraction) and refuses a setting the kind's procedure does not take, listing its settings;
