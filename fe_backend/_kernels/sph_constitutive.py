@@ -365,28 +365,27 @@ def eig_sym3(a00, a11, a22, a01, a02, a12):
 
 
 @njit_serial
+def _cross(a0, a1, a2, b0, b1, b2):
+    """a x b (3 floats) and its squared length."""
+    c0 = a1 * b2 - a2 * b1
+    c1 = a2 * b0 - a0 * b2
+    c2 = a0 * b1 - a1 * b0
+    return c0, c1, c2, c0 * c0 + c1 * c1 + c2 * c2
+
+
+@njit_serial
 def _eigvec_sym3(a00, a11, a22, a01, a02, a12, lam):
     """Unit eigenvector (3 floats) of the symmetric matrix for its simple eigenvalue ``lam``
-    (the largest cross product of two rows of A - lam I), and its squared length before
-    normalisation (0 or tiny where ``lam`` is not simple: the caller falls back)."""
+    (the longest cross product of two rows of A - lam I), and that product's squared length
+    (0 or tiny where ``lam`` is not simple: the caller falls back)."""
     r00 = a00 - lam
     r11 = a11 - lam
     r22 = a22 - lam
-    # rows (r00, a01, a02), (a01, r11, a12), (a02, a12, r22)
-    c0 = a01 * a12 - a02 * r11
-    c1 = a02 * a01 - r00 * a12
-    c2 = r00 * r11 - a01 * a01
-    n = c0 * c0 + c1 * c1 + c2 * c2
-    e0 = a01 * r22 - a02 * a12
-    e1 = a02 * a02 - r00 * r22
-    e2 = r00 * a12 - a01 * a02
-    ne = e0 * e0 + e1 * e1 + e2 * e2
+    c0, c1, c2, n = _cross(r00, a01, a02, a01, r11, a12)
+    e0, e1, e2, ne = _cross(r00, a01, a02, a02, a12, r22)
     if ne > n:
         c0, c1, c2, n = e0, e1, e2, ne
-    e0 = r11 * r22 - a12 * a12
-    e1 = a12 * a02 - a01 * r22
-    e2 = a01 * a12 - r11 * a02
-    ne = e0 * e0 + e1 * e1 + e2 * e2
+    e0, e1, e2, ne = _cross(a01, r11, a12, a02, a12, r22)
     if ne > n:
         c0, c1, c2, n = e0, e1, e2, ne
     if n <= 0.0:
