@@ -886,7 +886,7 @@ def shear_box(runs, *, area_m2: float | None = None) -> ProcedureResult:
     area_m2 : float (m^2), optional
         Shear plane area; the third array is then a force.
     """
-    sig, tmax, Ks, Ks_std = [], [], [], []
+    sig, tmax, Ks, Ks_std, fixed = [], [], [], [], []
     A = None if area_m2 is None else _positive(area_m2, "area_m2")
     for i, item in enumerate(runs):
         try:
@@ -894,7 +894,13 @@ def shear_box(runs, *, area_m2: float | None = None) -> ProcedureResult:
         except (TypeError, ValueError):
             raise IdentificationError(f"run {i}: expected (sigma_Pa, j_m, tau)") from None
         tau = np.asarray(tau, dtype=float) / (A if A else 1.0)
-        jr = janosi_fit(j, tau)
+        try:
+            jr = janosi_fit(j, tau)
+        except IdentificationError:
+            # the run peaks at the end of its travel: K with tau_max fixed at that peak (the
+            # study's Eq. 4-4 form, tau_max = c + sigma tan(phi))
+            jr = janosi_fit(j, tau, tau_max_Pa=float(np.max(tau)))
+            fixed.append(float(s))
         sig.append(float(s))
         tmax.append(float(np.max(tau)))
         Ks.append(jr.K)
@@ -908,9 +914,13 @@ def shear_box(runs, *, area_m2: float | None = None) -> ProcedureResult:
         "shear_box", {"c": mc.c, "phi": mc.phi, "K": K}, {"c": mc.c_std, "phi": mc.phi_std, "K": K_std},
         {"c": "Pa", "phi": "rad", "K": "m"},
         {"area_m2": A, "peak": "largest shear stress of each run", "equations": "4-3, 4-4"},
-        ("K is the inverse-variance mean over runs; per-run values in details",),
+        ("K is the inverse-variance mean over runs; per-run values in details",)
+        + ((f"runs at sigma {', '.join(f'{v:g}' for v in fixed)} Pa still rise at the end of "
+            "the travel: their K is fitted with tau_max fixed at the run's peak",)
+           if fixed else ()),
         {"sigma_Pa": sig, "tau_max_Pa": tmax, "K_per_run_m": Ks.tolist(),
-         "K_per_run_m_std": Ks_std.tolist(), "mohr_coulomb": mc.as_dict()},
+         "K_per_run_m_std": Ks_std.tolist(), "K_tau_max_fixed_at_sigma_Pa": fixed,
+         "mohr_coulomb": mc.as_dict()},
     )
 
 

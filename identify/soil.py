@@ -339,6 +339,18 @@ def janosi_fit(j_m, tau_Pa, *, tau_max_Pa: float | None = None) -> JanosiResult:
         raise IdentificationError(f"Janosi fit did not converge: {sol.message}")
     th = sol.x
     cov, _ = _cov(jac(th), model(th) - tau, th.size)
+    var = np.diag(cov)
+    J = jac(th)
+    jtj = J.T @ J
+    d = np.sqrt(np.diag(jtj))
+    well_posed = np.all(d > 0) and np.linalg.cond(jtj / np.outer(d, d)) < 1e10
+    if not (well_posed and np.all(np.isfinite(th)) and np.all(np.isfinite(var))
+            and np.all(var >= 0)):
+        # e.g. a curve still rising at the end of the travel: tau_max and K grow together
+        raise IdentificationError(
+            f"Janosi fit is singular (K {th[-1]:.4g} m): the curve does not bend over within "
+            f"the travel ({np.ptp(j):.4g} m), so K{' and tau_max' if tau_max_Pa is None else ''}"
+            " are not determined; fix tau_max (tau_max_Pa)")
     if tau_max_Pa is None:
         return JanosiResult(float(th[1]), float(math.sqrt(cov[1, 1])), float(th[0]),
                             float(math.sqrt(cov[0, 0])), False)

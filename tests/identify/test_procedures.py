@@ -188,6 +188,16 @@ def test_pressure_sinkage_and_shear_box_procedures():
     assert r["c"] == pytest.approx(c, rel=0.01)
     assert r["phi"] == pytest.approx(phi, rel=0.01)
     assert r["K"] == pytest.approx(K, rel=0.01)
+    assert r.details["K_tau_max_fixed_at_sigma_Pa"] == []
+    # a run that rises linearly to its peak at the end of the travel (no bend: the free
+    # Janosi fit is singular): its K comes from the fit with tau_max fixed at its peak, the
+    # result says so, and c, phi (from the peaks) are unchanged
+    s2 = runs[2][0]
+    lin = (s2, j, (c + s2 * math.tan(phi)) * j / j[-1])
+    r = P.shear_box([lin if k == 2 else run for k, run in enumerate(runs)])
+    assert r.details["K_tau_max_fixed_at_sigma_Pa"] == [s2]
+    assert any("still rise at the end of the travel" in n for n in r.notes)
+    assert r["c"] == pytest.approx(c, rel=0.01) and r["phi"] == pytest.approx(phi, rel=0.01)
 
 
 def test_from_record_maps_kind_columns_and_rig():

@@ -76,6 +76,18 @@ def test_janosi_round_trip():
     assert janosi_fit(j, tau, tau_max_Pa=tm).K == pytest.approx(K, rel=0.03)
 
 
+def test_janosi_fit_of_a_curve_still_rising_is_refused_as_singular():
+    """A shear curve that never bends over within the travel (tau_max and K grow together)
+    gives no covariance: the free fit is refused naming the cause instead of failing on a
+    negative variance; with tau_max fixed at the run's peak it gives K."""
+    j = np.linspace(0, 0.036, 200)
+    tau = 6e5 * j * (1 + 1e-4 * np.sin(400 * j))  # linear to the end: no bend at all
+    with pytest.raises(IdentificationError, match="does not bend over within the travel"):
+        janosi_fit(j, tau)
+    r = janosi_fit(j, tau, tau_max_Pa=float(tau.max()))
+    assert r.tau_max_fixed and r.K > 0.01
+
+
 def test_soil_refuses_bad_input():
     with pytest.raises(IdentificationError, match="plate 0: size b"):
         bekker_fit([(0.0, [0.01, 0.02, 0.03], [1e3, 2e3, 3e3])])
