@@ -82,13 +82,22 @@ def _record_figure(plt, rec, entry: dict, path: Path) -> str:
         d, f = rec.columns["deflection"], rec.columns["force"]
         ax.plot(d * 1e3, f / 1e3, ".", ms=2, label="record")
         k = _value(res, "k_tot")
-        lo, hi = res["settings"]["linear_range_m"]
-        b = res["details"].get("intercept_N", 0.0) or 0.0
-        xs = np.linspace(lo, hi, 20)
-        ax.plot(xs * 1e3, (k * xs + b) / 1e3, "r-", lw=2, label="fit over the linear range")
+        st = res["settings"]
+        if "deflection_at_load_m" in st:  # Eq. 6-1: the secant at the applied load
+            x_load = st["deflection_at_load_m"]
+            ax.plot([0.0, x_load * 1e3], [0.0, k * x_load / 1e3], "r-", lw=2,
+                    label="secant at the applied load (Eq. 6-1)")
+            ax.plot([x_load * 1e3], [k * x_load / 1e3], "ro", ms=5)
+            cap = (f"k_tot = {_fmt(k / 1e3)} kN/m: {st['at_load_N'] / 1e3:.3g} kN over "
+                   f"{x_load * 1e3:.3g} mm")
+        else:
+            lo, hi = st["linear_range_m"]
+            b = res["details"].get("intercept_N", 0.0) or 0.0
+            xs = np.linspace(lo, hi, 20)
+            ax.plot(xs * 1e3, (k * xs + b) / 1e3, "r-", lw=2, label="fit over the linear range")
+            cap = f"k_tot = {_fmt(k / 1e3)} kN/m over {lo * 1e3:.3g} to {hi * 1e3:.3g} mm"
         ax.set_xlabel("deflection (mm)")
         ax.set_ylabel("force (kN)")
-        cap = f"k_tot = {_fmt(k / 1e3)} kN/m over {lo * 1e3:.3g} to {hi * 1e3:.3g} mm"
     elif kind == "drum_cleat" and "force" in rec.columns:
         from identify.spectra import amplitude_spectrum
 
