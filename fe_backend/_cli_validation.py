@@ -10,7 +10,7 @@ import argparse
 _PRESETS = ("tiny", "quick", "coarse")
 _CASES = ("vertical_stiffness", "lateral_stiffness", "longitudinal_stiffness",
           "clayey_loam_sinkage_80kPa", "clayey_loam_friction_angle", "soil_stress_200mm",
-          "lateral_stiffness_on_soil")
+          "lateral_stiffness_on_soil", "multipass_rrc")
 
 
 def _fe_subparsers(sub):

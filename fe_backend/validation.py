@@ -40,6 +40,11 @@ lateral_stiffness_on_soil   193 kPa, 5895 N, 1500 N lateral on the clayey-loam b
                             rigid ground with the same tire and settings
                             (:func:`~fe_backend.coupling.lateral_soil_vs_rigid`): the total
                             on soil and its ratio to the rigid-ground value
+multipass_rrc               towed tire at 1 m/s, 193 kPa, three passes over one fresh
+                            clayey-loam bed per measured load (2, 3, 4 kN): the mean pass-2
+                            coefficient, with every pass, the pass-2 mean absolute error and
+                            the pass-3 prediction in the details
+                            (:mod:`~fe_backend.coupling.multipass`)
 =========================== ==================================================================
 
 A case whose simulation cannot give the quantity (no rig, a load never reached, a plate that
@@ -88,7 +93,7 @@ DEFAULT_OUTPUT = Path(__file__).parent / "data" / "validation_simulated.json"
 #: cases this runner simulates, in report order
 CASES = ("vertical_stiffness", "lateral_stiffness", "longitudinal_stiffness",
          "clayey_loam_sinkage_80kPa", "clayey_loam_friction_angle", "soil_stress_200mm",
-         "lateral_stiffness_on_soil")
+         "lateral_stiffness_on_soil", "multipass_rrc")
 
 _TIRE_CASES = {"vertical_stiffness": "k_tot", "lateral_stiffness": "k_l",
                "longitudinal_stiffness": "k_cx"}
@@ -121,6 +126,12 @@ class ValidationSettings:
         preset (1.4 x 0.6 x 0.6 m, 40 mm particles)
     stress_depths_m : tuple of float (m), probe depths (must include 0.2)
     stress_x_start_m : float (m), where the tire is lowered onto the bed
+    lateral_soil_bed, lateral_soil_load_N, lateral_soil_force_N : the lateral test on soil
+        (bed fields, default the ``coarse`` preset; N; N)
+    multipass : dict, :class:`~fe_backend.coupling.multipass.MultipassSettings` fields
+        (``loads_N``, ``passes``, ``bed``, ...); the coupled tire's mass scaling and
+        inflation phases come from the ``coupled_*`` fields; default the measurements' loads
+        on the ``coarse`` bed
     """
 
     name: str = "coarse"
@@ -138,6 +149,7 @@ class ValidationSettings:
     lateral_soil_bed: dict = field(default_factory=dict)
     lateral_soil_load_N: float = 5895.0
     lateral_soil_force_N: float = 1500.0
+    multipass: dict = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         rigs = self.rigs
@@ -209,7 +221,11 @@ PRESETS = {
         stress_depths_m=(0.2,), stress_x_start_m=0.25,
         lateral_soil_bed={"length_m": 0.6, "width_m": 0.32, "depth_m": 0.12,
                           "spacing_m": 0.04, "settle_s": 0.03},
-        lateral_soil_load_N=1500.0, lateral_soil_force_N=400.0),
+        lateral_soil_load_N=1500.0, lateral_soil_force_N=400.0,
+        multipass={"loads_N": (2000.0,), "passes": 2, "distance_m": 0.25,
+                   "steady_after_m": 0.1, "x_start_m": 0.25,
+                   "bed": {"length_m": 0.6, "width_m": 0.32, "depth_m": 0.12,
+                           "spacing_m": 0.04, "settle_s": 0.03}}),
     "quick": ValidationSettings(
         name="quick", rigs={"mesh": {"n_theta": 48, "n_section": 12, "n_rubber": 1,
                                      "n_lug": 1}}),
@@ -546,6 +562,28 @@ def _run_lateral_on_soil(st, variant, cache_dir):
     return {"value": float(k_soil), "details": info}
 
 
+def _multipass_settings(st):
+    from .coupling.multipass import MultipassSettings
+
+    mp = dict(st.multipass)
+    if "loads_N" in mp:
+        mp["loads_N"] = tuple(mp["loads_N"])
+    return MultipassSettings(target_dt_s=st.coupled_target_dt_s,
+                             inflation_s=st.coupled_inflation_s, settle_s=st.coupled_settle_s,
+                             **mp)
+
+
+def _run_multipass(st, variant, cache_dir):
+    from .coupling.multipass import multipass_result, run_multipass
+
+    card, desc = _soil_card(variant)
+    sim = run_multipass(_coupled_tire(st, "printed"), card, _multipass_settings(st),
+                        cache_dir=cache_dir)
+    res = multipass_result(sim)
+    res["details"].update({"card_source": desc, "tire": "printed cards"})
+    return res
+
+
 # ---- the store ----------------------------------------------------------------------------
 
 def _inputs(case: str, variant: str, st: ValidationSettings) -> dict:
@@ -564,7 +602,9 @@ def _inputs(case: str, variant: str, st: ValidationSettings) -> dict:
             "lateral_stiffness_on_soil": ("coupled_mesh", "coupled_target_dt_s",
                                           "coupled_inflation_s", "coupled_settle_s",
                                           "lateral_soil_bed", "lateral_soil_load_N",
-                                          "lateral_soil_force_N")}[case]
+                                          "lateral_soil_force_N"),
+            "multipass_rrc": ("coupled_mesh", "coupled_target_dt_s", "coupled_inflation_s",
+                              "coupled_settle_s", "multipass")}[case]
     d = st.as_dict()
     return {"task": "fe_backend.validation", "version": VERSION, "case": case,
             "variant": variant, "settings": {k: d[k] for k in keep}}
@@ -584,6 +624,8 @@ def _compute(case, variant, st, cache_dir):
         return _run_friction(st, variant)
     if case == "soil_stress_200mm":
         return _run_stress(st, variant, cache_dir)
+    if case == "multipass_rrc":
+        return _run_multipass(st, variant, cache_dir)
     return _run_lateral_on_soil(st, variant, cache_dir)
 
 
@@ -775,6 +817,10 @@ def _cause(case, base, ext, measured):
                 f"card {prof(ed)}; measured {measured / 1e3:.1f} kPa at 200 mm. The two cards "
                 f"differ by {_card_moves(bd['card'], ed['card'])}",
                 f"calibrated clayey-loam card under the same tire ({ed.get('tire')})")
+    if case == "multipass_rrc" and ext is not None and bv is not None:
+        from .coupling.multipass import multipass_cause
+
+        return multipass_cause(base, ext)
     if case == "lateral_stiffness_on_soil" and ext is not None and bv is not None \
             and ev is not None:
         def one(v, d):

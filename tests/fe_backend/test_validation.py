@@ -279,3 +279,40 @@ def test_validation_and_calibration_share_one_rig_definition():
     with pytest.raises(ValueError, match="RigSettings"):
         run_validation(ValidationSettings(rigs={"mesh_size": 3}), cases=["vertical_stiffness"],
                        store_dir="/nonexistent/never-created")
+
+
+def test_multipass_case_runs_passes_on_one_bed_and_attaches_to_the_report(tmp_path):
+    """The FE-SPH multi-pass case on the tiny configuration (one measured load, 2 kN, two
+    passes on a short bed): the baseline (study card) and the extended (calibrated card) give
+    a positive pass-2 coefficient below 1, every measured point at that load is paired with
+    its simulated pass, the second pass runs in the first pass's rut (deeper rut after it), the
+    cause lists both variants' passes against the measured ones, and ``rigidring validate``
+    keeps the case computed from the tables and shows the FE-SPH run beside it with its own
+    error against the same measured mean."""
+    doc = run_validation("tiny", cases=["multipass_rrc"], store_dir=tmp_path / "store")
+    e = doc["cases"]["multipass_rrc"]
+    assert e["unit"] == "1"
+    for value in (e["simulated"], e["simulated_after"]):
+        assert 0 < value < 1
+    d = e["details"]["baseline"]
+    pts = d["per_point"]
+    assert {(p["load_N"], p["pass"]) for p in pts if p["rrc_simulated"] is not None} == {
+        (2000.0, 1), (2000.0, 2)}
+    assert all(p["rrc_simulated"] is None for p in pts if p["load_N"] != 2000.0)
+    ruts = d["per_load"][0]["rut_depth_per_pass_m"]
+    assert 0 < ruts[0] < ruts[1]
+    assert "study card" in e["cause"] and "calibrated card" in e["cause"]
+    assert "2 kN pass 2" in e["cause"]
+    path = write_simulated(doc, tmp_path / "sim.json")
+    case = {c["name"]: c for c in validation_cases(read_simulated(path))["cases"]}["multipass_rrc"]
+    assert case["simulation"]["simulated"] == e["simulated"]
+    assert case["simulated"] != e["simulated"]  # the tables' case is kept
+
+
+def test_cli_lists_every_case_of_the_runner():
+    """The CLI's case choices (kept beside the parser so that --help imports no back end) are
+    the runner's cases, in report order."""
+    from fe_backend import validation
+    from fe_backend._cli_validation import _CASES
+
+    assert _CASES == validation.CASES
