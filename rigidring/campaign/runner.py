@@ -543,6 +543,7 @@ def _finish(campaign: Campaign, store: Store, tasks: list[TaskRef], log) -> dict
                       "pressure_Pa": t.inputs["condition"]["pressure_Pa"],
                       "key": t.key, "record": f"records/{stem}.csv", "result": idr["result"]})
     _write_json(out / "identification.json", ident)
+    _add_relaxation_length(reported)
     from identify.derive import derive_tables, tables_to_parameter_table
 
     ip, oop = [], []
@@ -575,6 +576,18 @@ def _finish(campaign: Campaign, store: Store, tasks: list[TaskRef], log) -> dict
 
 #: prefix of a preset ``outputs`` target that is reported, not derived (see _finish)
 REPORT_PREFIX = "report:"
+
+
+def _add_relaxation_length(reported: dict) -> None:
+    """Where a condition reports both the cornering stiffness and the total lateral stiffness
+    on soil, add the relaxation length on soil ``sigma_soil_m = k_f_soil / k_l_tot_soil``
+    (Eq. 6-54, Table 6-16 of the study), as the derivation does for a full table."""
+    from identify.relations import relaxation_length
+
+    for values in reported.values():
+        if "k_f_soil_N_per_rad" in values and "k_l_tot_soil_N_per_m" in values:
+            values["sigma_soil_m"] = relaxation_length(values["k_f_soil_N_per_rad"],
+                                                       values["k_l_tot_soil_N_per_m"])
 
 
 def _write_reported(tab_dir: Path, rows: list) -> list:

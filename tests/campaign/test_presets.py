@@ -385,3 +385,15 @@ def test_expensive_tests_are_submitted_first_and_cost_does_not_enter_the_keys(tm
         costly.write_text(json.dumps(doc))
         with pytest.raises(DataFileError, match=r"tests\[1\]\.cost_s: expected"):
             load_preset(costly)
+
+
+def test_relaxation_length_is_reported_where_cornering_and_lateral_soil_stiffness_are():
+    """sigma_soil = k_f_soil / k_l_tot_soil (Eq. 6-54) joins tables/identified.* at the
+    conditions that report both (the quick preset corners at 193 kPa only), nowhere else."""
+    from rigidring.campaign.runner import _add_relaxation_length
+
+    rep = {(6000.0, 193e3): {"k_f_soil_N_per_rad": 11620.0, "k_l_tot_soil_N_per_m": 152300.0},
+           (6000.0, 103e3): {"k_l_tot_soil_N_per_m": 59680.0}}
+    _add_relaxation_length(rep)
+    assert rep[(6000.0, 193e3)]["sigma_soil_m"] == pytest.approx(11620.0 / 152300.0, rel=1e-12)
+    assert "sigma_soil_m" not in rep[(6000.0, 103e3)]
