@@ -120,6 +120,8 @@ class ValidationSettings:
     shear_box : dict, :class:`~fe_backend.soil.ShearBoxRig` settings; default the preset's
     normal_pressures_Pa : tuple of float (Pa), box normal pressures; default the preset's
     coupled_mesh : str or dict, tire of the coupled runs (``"tiny"``: 24 x 8 without lugs)
+    stress_mesh : str or dict or None, tire of the stress-at-depth case (None: coupled_mesh);
+        its contact patch sets the stress under it
     coupled_target_dt_s : float (s), tire mass scaling of the coupled runs, default 2e-5
     coupled_inflation_s, coupled_settle_s : float (s), inflation phases of the coupled runs
     stress_bed : dict, :class:`~fe_backend.coupling.BedSpec` fields, default the ``stress``
@@ -140,6 +142,7 @@ class ValidationSettings:
     shear_box: dict = field(default_factory=dict)
     normal_pressures_Pa: tuple = ()
     coupled_mesh: object = "tiny"
+    stress_mesh: object = None
     coupled_target_dt_s: float = 2e-5
     coupled_inflation_s: float = 0.02
     coupled_settle_s: float = 0.01
@@ -229,7 +232,11 @@ PRESETS = {
     "quick": ValidationSettings(
         name="quick", rigs={"mesh": {"n_theta": 48, "n_section": 12, "n_rubber": 1,
                                      "n_lug": 1}}),
-    "coarse": ValidationSettings(),
+    # the stress case rolls the lugged 48 x 12 tire: its patch carries the 2 kN as the real
+    # tire's does (calibrated card: 17.2 kPa at 200 mm against 21.6 under the 24 x 8 tire
+    # without lugs, measured 16.6)
+    "coarse": ValidationSettings(stress_mesh={"n_theta": 48, "n_section": 12, "n_rubber": 1,
+                                              "n_lug": 1}),
 }
 
 
@@ -343,16 +350,22 @@ def _rig_settings(st: ValidationSettings, integration: str | None = None):
     return rs if integration is None else replace(rs, integration=integration)
 
 
-def _coupled_tire(st: ValidationSettings, material_set: str):
+def _coupled_tire(st: ValidationSettings, material_set: str, mesh=None):
+    """The tire of a coupled case: ``mesh`` (default ``st.coupled_mesh``), ``"tiny"`` being
+    the 24 x 8 tire without lugs, a preset name or MeshResolution fields otherwise."""
     from .tire.mesh import MeshResolution, TireGeometry
     from .tire.model import hlfs_tire
 
-    if st.coupled_mesh == "tiny":
+    mesh = st.coupled_mesh if mesh is None else mesh
+    if mesh == "tiny":
         return hlfs_tire(resolution=MeshResolution(24, 8), geometry=TireGeometry.hlfs(
             lug_count=0), material_set=material_set)
-    res = (st.coupled_mesh if isinstance(st.coupled_mesh, str)
-           else MeshResolution(**st.coupled_mesh))
+    res = mesh if isinstance(mesh, str) else MeshResolution(**mesh)
     return hlfs_tire(res, material_set=material_set)
+
+
+def _stress_mesh(st: ValidationSettings):
+    return st.coupled_mesh if st.stress_mesh is None else st.stress_mesh
 
 
 def _soil_card(variant: str):
@@ -514,7 +527,7 @@ def _run_stress(st, variant, cache_dir):
     card, desc = _soil_card(variant)
     spec = BedSpec(**st.stress_bed)
     bed = cached_bed(card, spec, cache_dir)
-    tire = _coupled_tire(st, "printed")
+    tire = _coupled_tire(st, "printed", _stress_mesh(st))
     rig = StressAtDepthRig(pressure_Pa=193e3, load_N=2000.0, speed_m_per_s=1.0,
                            depths_m=tuple(st.stress_depths_m), bed=spec,
                            x_start_m=st.stress_x_start_m, target_dt_s=st.coupled_target_dt_s,
@@ -606,6 +619,8 @@ def _inputs(case: str, variant: str, st: ValidationSettings) -> dict:
             "multipass_rrc": ("coupled_mesh", "coupled_target_dt_s", "coupled_inflation_s",
                               "coupled_settle_s", "multipass")}[case]
     d = st.as_dict()
+    if case == "soil_stress_200mm":  # the tire this case rolls (see stress_mesh)
+        d["coupled_mesh"] = _stress_mesh(st)
     return {"task": "fe_backend.validation", "version": VERSION, "case": case,
             "variant": variant, "settings": {k: d[k] for k in keep}}
 

@@ -316,3 +316,24 @@ def test_cli_lists_every_case_of_the_runner():
     from fe_backend._cli_validation import _CASES
 
     assert _CASES == validation.CASES
+
+
+def test_stress_case_rolls_its_own_tire_and_its_key_says_which():
+    """``stress_mesh`` sets the tire of the stress-at-depth case only: its store key changes
+    with it, the other coupled cases' keys do not (they roll ``coupled_mesh``)."""
+    from dataclasses import replace
+
+    from fe_backend.validation import _inputs
+    from rigidring.store import input_hash
+
+    st = PRESETS["tiny"].resolved()
+    lugged = replace(st, stress_mesh={"n_theta": 48, "n_section": 12, "n_rubber": 1,
+                                      "n_lug": 1})
+    key = {case: [input_hash(_inputs(case, "baseline", s)) for s in (st, lugged)]
+           for case in ("soil_stress_200mm", "lateral_stiffness_on_soil", "multipass_rrc")}
+    assert key["soil_stress_200mm"][0] != key["soil_stress_200mm"][1]
+    assert key["lateral_stiffness_on_soil"][0] == key["lateral_stiffness_on_soil"][1]
+    assert key["multipass_rrc"][0] == key["multipass_rrc"][1]
+    assert _inputs("soil_stress_200mm", "baseline", lugged)["settings"]["coupled_mesh"] == \
+        lugged.stress_mesh
+    assert PRESETS["coarse"].stress_mesh["n_lug"] == 1  # the lugged quick tire
