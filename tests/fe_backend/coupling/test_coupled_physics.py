@@ -92,6 +92,22 @@ def test_stress_at_200mm_matches_measurement():
 
 
 @pytest.mark.slow
+def test_stress_at_200mm_under_the_lugged_tire_matches_measurement(tmp_path):
+    """The validation's stress case on 'coarse' (the lugged 48 x 12 tire, 2 kN, 1 m/s,
+    193 kPa, the calibrated clayey-loam card, the 1.4 x 0.6 x 0.6 m bed of 40 mm particles):
+    the peak tire-induced vertical stress at 200 mm within 10 % of the soil-bin measurement
+    16.592 kPa (measured 17.19 kPa, +3.6 %; 21.64 kPa under the 24 x 8 tire without lugs),
+    falling with depth over 100-400 mm (54.0, 17.2, 10.8, 6.4 kPa)."""
+    from fe_backend.validation import PRESETS, _compute
+
+    res = _compute("soil_stress_200mm", "extended", PRESETS["coarse"].resolved(), tmp_path)
+    peaks = res["details"]["peak_stress_increment_Pa"]
+    print("stress at depth, lugged tire:", peaks)
+    assert res["value"] == pytest.approx(16592.0, rel=0.10)
+    assert np.all(np.diff([peaks[d] for d in ("0.1", "0.2", "0.3", "0.4")]) < 0)
+
+
+@pytest.mark.slow
 def test_rolling_on_a_stiff_elastic_bed():
     """Rigid-ground limit: on a stiff elastic bed (K 60 MPa, G 40 MPa, no plasticity) the
     towed tire at 2 kN leaves no rut (< 0.5 mm) and its rolling resistance is small,
