@@ -96,7 +96,7 @@ def test_stress_at_200mm_under_the_lugged_tire_matches_measurement(tmp_path):
     """The validation's stress case on 'coarse' (the lugged 48 x 12 tire, 2 kN, 1 m/s,
     193 kPa, the calibrated clayey-loam card, the 1.4 x 0.6 x 0.6 m bed of 40 mm particles):
     the peak tire-induced vertical stress at 200 mm within 10 % of the soil-bin measurement
-    16.592 kPa (measured 17.19 kPa, +3.6 %; 21.64 kPa under the 24 x 8 tire without lugs),
+    16.592 kPa (measured 17.16 kPa, +3.4 %; 21.64 kPa under the 24 x 8 tire without lugs),
     falling with depth over 100-400 mm (54.0, 17.2, 10.8, 6.4 kPa)."""
     from fe_backend.validation import PRESETS, _compute
 
