@@ -42,7 +42,7 @@ import numpy as np
 from identify.signals import IdentificationError, check_series, free_decay
 from identify.slopes import (linear_range_slope, secant_at_load, secant_stiffness, slip_ratio,
                             slope_at_zero, window_slope)
-from identify.soil import bekker_fit, janosi_fit, mohr_coulomb_fit
+from identify.soil import SingularFitError, bekker_fit, janosi_fit, mohr_coulomb_fit
 from identify.spectra import first_mode
 
 __all__ = [
@@ -896,7 +896,7 @@ def shear_box(runs, *, area_m2: float | None = None) -> ProcedureResult:
         tau = np.asarray(tau, dtype=float) / (A if A else 1.0)
         try:
             jr = janosi_fit(j, tau)
-        except IdentificationError:
+        except SingularFitError:
             # the run peaks at the end of its travel: K with tau_max fixed at that peak (the
             # study's Eq. 4-4 form, tau_max = c + sigma tan(phi))
             jr = janosi_fit(j, tau, tau_max_Pa=float(np.max(tau)))

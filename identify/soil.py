@@ -37,7 +37,12 @@ __all__ = [
     "bekker_fit",
     "mohr_coulomb_fit",
     "janosi_fit",
+    "SingularFitError",
 ]
+
+
+class SingularFitError(IdentificationError):
+    """The data do not determine the fit's parameters (an ill-conditioned normal matrix)."""
 
 
 def _arr(v, name):
@@ -296,7 +301,8 @@ def janosi_fit(j_m, tau_Pa, *, tau_max_Pa: float | None = None) -> JanosiResult:
     Raises
     ------
     IdentificationError
-        Fewer than 4 points, no rise, or a fit that does not converge.
+        Fewer than 4 points, no rise, or a fit that does not converge;
+        :class:`SingularFitError` where the curve does not determine the parameters.
     """
     from scipy.optimize import least_squares
 
@@ -338,16 +344,16 @@ def janosi_fit(j_m, tau_Pa, *, tau_max_Pa: float | None = None) -> JanosiResult:
     if not sol.success:
         raise IdentificationError(f"Janosi fit did not converge: {sol.message}")
     th = sol.x
-    cov, _ = _cov(jac(th), model(th) - tau, th.size)
-    var = np.diag(cov)
     J = jac(th)
+    cov, _ = _cov(J, model(th) - tau, th.size)
+    var = np.diag(cov)
     jtj = J.T @ J
     d = np.sqrt(np.diag(jtj))
     well_posed = np.all(d > 0) and np.linalg.cond(jtj / np.outer(d, d)) < 1e10
     if not (well_posed and np.all(np.isfinite(th)) and np.all(np.isfinite(var))
             and np.all(var >= 0)):
         # e.g. a curve still rising at the end of the travel: tau_max and K grow together
-        raise IdentificationError(
+        raise SingularFitError(
             f"Janosi fit is singular (K {th[-1]:.4g} m): the curve does not bend over within "
             f"the travel ({np.ptp(j):.4g} m), so K{' and tau_max' if tau_max_Pa is None else ''}"
             " are not determined; fix tau_max (tau_max_Pa)")
