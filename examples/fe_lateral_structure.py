@@ -115,6 +115,24 @@ VARIANTS = {
         "ours (see the single variants)",
         geometry={"rim_flange_height_m": 0.050},
         adjustments={"under_tread_modulus_scale": 13.0, "lug_rubber_modulus_scale": 0.385}),
+    "combined_ut13_flange50_base8": Variant(
+        "NOT one change: the probe with a thinner stiff base: under tread x13, 50 mm flange "
+        "tie, 8 mm tread base, tread compound as printed: a thin stiff base keeps the lugs "
+        "from rocking (shear ~ G/t) while the crown band bends more easily (~ E t^3): a lever "
+        "on the vertical that spares the lateral?",
+        "ours (see the single variants)",
+        geometry={"rim_flange_height_m": 0.050, "tread_base_m": 0.008},
+        adjustments={"under_tread_modulus_scale": 13.0}),
+    "combined_ut13_flange50_base8_tread06": Variant(
+        "NOT one change: the thin-base probe with the tread compound x0.6",
+        "ours (see the single variants)",
+        geometry={"rim_flange_height_m": 0.050, "tread_base_m": 0.008},
+        adjustments={"under_tread_modulus_scale": 13.0, "tread_rubber_modulus_scale": 0.6}),
+    "combined_ut13_flange50_base8_tread075": Variant(
+        "NOT one change: the thin-base probe with the tread compound x0.75",
+        "ours (see the single variants)",
+        geometry={"rim_flange_height_m": 0.050, "tread_base_m": 0.008},
+        adjustments={"under_tread_modulus_scale": 13.0, "tread_rubber_modulus_scale": 0.75}),
     "rim_w8": Variant(
         "8.00 in rim (7.00 in shipped): beads 25 mm further apart",
         "ours: the study gives no rim width",

@@ -65,9 +65,7 @@ class GroundSession:
                                output_interval_s=2e-3))
         z_low = float(s.x[self.tire.mesh.surface_nodes, 2].min())
         self.plane.point = np.array([0.0, 0.0, z_low - self.gap_m])
-        alpha = np.zeros(self.tire.mesh.n_nodes)
-        alpha[self.tire.part_nodes(SIDEWALL_PARTS)] = self.alpha_sw
-        s.alpha[:] = alpha
+        self.unrelax()
         self.z_contact = float(s.body_centre()[2]) - self.gap_m
 
     def deflection(self) -> float:
@@ -88,6 +86,21 @@ class GroundSession:
             output_interval_s=min(output_interval_s, 10 * self.solver.dt), probes=allp)
         self.runs.append(res)
         return res
+
+    def relax(self, alpha_per_s: float) -> None:
+        """Dynamic relaxation for a quasi-static measurement: mass-proportional damping
+        ``alpha_per_s`` (1/s) on every node (at least the sidewall damping where that is
+        higher). A node at rest feels no damping force, so a held state converges to the
+        static equilibrium, faster, instead of ringing in the tire's slow, lightly damped
+        modes (the pressed tire's vertical bounce, its lateral mode on the sidewall)."""
+        a = np.maximum(self.solver.alpha, float(alpha_per_s))
+        self.solver.alpha[:] = a
+
+    def unrelax(self) -> None:
+        """Back to the sidewall damping alone (before a free release)."""
+        alpha = np.zeros(self.tire.mesh.n_nodes)
+        alpha[self.tire.part_nodes(SIDEWALL_PARTS)] = self.alpha_sw
+        self.solver.alpha[:] = alpha
 
     def to_load_control(self, load_N: float) -> None:
         """Free the rim's vertical dof and hold it with the constant load ``load_N`` (down)."""
@@ -230,11 +243,13 @@ def press_until_load(solver: ExplicitSolver, rim_velocity: np.ndarray, force_z, 
     return res, state["done"]
 
 
-def pressed_session(rig, tire: TireFEModel) -> GroundSession:
+def pressed_session(rig, tire: TireFEModel, relax: bool = False) -> GroundSession:
     """A :class:`GroundSession` on ``tire`` built from a rigid-ground rig's fields (pressure,
     ``friction_1``, inflation and settle phases and damping, sidewall damping, target step,
     threads), inflated and pressed to ``rig.load_N`` at ``rig.press_speed_m_per_s``: the
-    common start of the lateral and longitudinal rigs."""
+    common start of the lateral and longitudinal rigs. With ``relax`` and a rig field
+    ``relaxation_alpha_per_s`` set, :meth:`GroundSession.relax` from the end of the press on
+    (quasi-static, displacement-controlled measurements only)."""
     sess = GroundSession(tire, rig.pressure_Pa, friction=rig.friction_1,
                          inflation_s=rig.inflation_s, settle_s=rig.settle_s,
                          inflation_alpha_per_s=rig.inflation_alpha_per_s,
@@ -242,6 +257,9 @@ def pressed_session(rig, tire: TireFEModel) -> GroundSession:
                          target_dt_s=rig.target_dt_s, threads=rig.threads)
     sess.inflate()
     sess.press(rig.load_N, speed_m_per_s=rig.press_speed_m_per_s)
+    alpha = getattr(rig, "relaxation_alpha_per_s", None)
+    if relax and alpha:
+        sess.relax(alpha)
     return sess
 
 

@@ -103,7 +103,7 @@ import numpy as np
 from ..tire.model import TireFEModel
 from ..tire.solver import smooth_ramp
 from ._ground import pressed_session, steady_hold
-from .longitudinal import _check_positive, tangential_result
+from .longitudinal import _check_positive, _check_relaxation, tangential_result
 from .vertical import _jsonable, _make_record
 
 __all__ = ["LateralStiffnessRig", "lateral_compliance_split"]
@@ -133,6 +133,11 @@ class LateralStiffnessRig:
     sidewall_alpha_per_s : float (1/s), optional (default Table 3-5 at ``pressure_Pa``)
     max_s : float (s), default 0.3 (longest displacement-controlled loading)
     baseline_s : float (s), default 0.005 (rest before the drive: zero of the ground force)
+    relaxation_alpha_per_s : float (1/s), optional
+        Displacement control only: mass-proportional damping on every node from the end of
+        the press through the hold (dynamic relaxation, :meth:`GroundSession.relax`), so that
+        the held force is the static one; switched back to the sidewall damping before a
+        release. None (default): the sidewall damping only.
     """
 
     pressure_Pa: float = 193e3
@@ -155,6 +160,7 @@ class LateralStiffnessRig:
     sidewall_alpha_per_s: float | None = None
     max_s: float = 0.3
     baseline_s: float = 0.005
+    relaxation_alpha_per_s: float | None = None
 
     AXIS = 1
     KIND = "lateral_step_release"
@@ -172,6 +178,7 @@ class LateralStiffnessRig:
         if self.control not in ("force", "displacement"):
             raise ValueError(f"LateralStiffnessRig.control must be 'force' or 'displacement', "
                              f"got {self.control!r}")
+        _check_relaxation(self)
 
     def run(self, tire: TireFEModel) -> dict:
         """Run the test on ``tire``; return ``{"record", "k_l_N_per_m", "run", "history"}``."""
@@ -245,7 +252,7 @@ def lateral_compliance_split(rig: LateralStiffnessRig, tire: TireFEModel) -> dic
     over each share: their compliances add up to ``1 / k_l``), the contact half-angle and
     the fraction of contact nodes at the Coulomb limit (``sliding_fraction_1``).
     """
-    sess = pressed_session(rig, tire)
+    sess = pressed_session(rig, tire, relax=True)
     s = sess.solver
     x0 = s.x.copy()
     res, t_stop = sess.drive(1, rig.lateral_force_N, rig.speed_m_per_s, blend_s=rig.blend_s,

@@ -112,6 +112,11 @@ class LongitudinalStiffnessRig:
     threads : int, optional
     baseline_s : float (s), default 0.005
         Rest before the drive over which the ground force's zero is taken.
+    relaxation_alpha_per_s : float (1/s), optional
+        Displacement control only: mass-proportional damping on every node from the end of
+        the press through the hold (dynamic relaxation, :meth:`GroundSession.relax`), so that
+        the held force is the static one; switched back to the sidewall damping before a
+        release. None (default): the sidewall damping only.
     """
 
     pressure_Pa: float = 193e3
@@ -132,6 +137,7 @@ class LongitudinalStiffnessRig:
     output_interval_s: float = 5e-4
     threads: int | None = None
     baseline_s: float = 0.005
+    relaxation_alpha_per_s: float | None = None
 
     AXIS = 0
     KIND = "longitudinal_stiffness"
@@ -145,6 +151,7 @@ class LongitudinalStiffnessRig:
         if not (math.isfinite(self.release_s) and self.release_s >= 0):
             raise ValueError(f"{type(self).__name__}.release_s must be >= 0 (s), "
                              f"got {self.release_s!r}")
+        _check_relaxation(self)
         if not (math.isfinite(self.speed_m_per_s) and self.speed_m_per_s != 0):
             raise ValueError(f"{type(self).__name__}.speed_m_per_s must be a non-zero number "
                              f"(m/s; negative drives towards -x), got {self.speed_m_per_s!r}")
@@ -161,13 +168,26 @@ def _check_positive(rig, names) -> None:
             raise ValueError(f"{type(rig).__name__}.{name} must be a positive number, got {v!r}")
 
 
+def _check_relaxation(rig) -> None:
+    a = rig.relaxation_alpha_per_s
+    if a is None:
+        return
+    if not (isinstance(a, (int, float)) and math.isfinite(a) and a > 0):
+        raise ValueError(f"{type(rig).__name__}.relaxation_alpha_per_s must be None or a "
+                         f"positive number (1/s), got {a!r}")
+    if getattr(rig, "control", "displacement") != "displacement":
+        raise ValueError(f"{type(rig).__name__}.relaxation_alpha_per_s damps a quasi-static "
+                         f"measurement: it needs control='displacement', got "
+                         f"{rig.control!r}")
+
+
 def tangential_result(rig, tire: TireFEModel) -> dict:
     """Shared body of the displacement-controlled tangential rigs (longitudinal, and the
     lateral rig with ``control="displacement"``): inflate, press, drive along ``rig.AXIS`` to
     the force, hold, release; the stiffness is the steady hold force over the held
     displacement."""
     force_target = float(getattr(rig, rig.FORCE_FIELD))
-    sess = pressed_session(rig, tire)
+    sess = pressed_session(rig, tire, relax=True)
     s = sess.solver
     x0 = sess.rim_position(rig.AXIS)
     load_run, t_stop = sess.drive(rig.AXIS, force_target, rig.speed_m_per_s,
@@ -176,6 +196,7 @@ def tangential_result(rig, tire: TireFEModel) -> dict:
                                   output_interval_s=rig.output_interval_s)
     runs = [load_run]
     if rig.release_s > 0 and t_stop is not None:
+        sess.unrelax()
         runs.append(sess.release(rig.AXIS, rig.release_s, x0_m=x0,
                                  sign=1.0 if rig.speed_m_per_s > 0 else -1.0,
                                  output_interval_s=rig.output_interval_s))
@@ -249,7 +270,7 @@ def tangential_compliance_split(rig, tire: TireFEModel) -> dict:
     import numpy as np
 
     force_target = float(getattr(rig, rig.FORCE_FIELD))
-    sess = pressed_session(rig, tire)
+    sess = pressed_session(rig, tire, relax=True)
     s, axis, plane, mesh = sess.solver, rig.AXIS, sess.plane, tire.mesh
     fz_stop = float(sess.ground_force()[2])
     x0 = s.x.copy()

@@ -226,7 +226,7 @@ def _calibrate(args) -> int:
 
     from .calibrate import (DEFAULT_PARAMETERS, CalibrationError, RigSettings, calibrate,
                             card_change_table, write_calibrated)
-    from .materials import CARD_PARAMETERS
+    from .calibrate import PARAMETERS
 
     symbols = [x.strip() for x in args.symbols.split(",") if x.strip()]
     bad = [x for x in symbols if x not in ("k_tot", "k_l", "k_cx")]
@@ -238,10 +238,10 @@ def _calibrate(args) -> int:
         names = [x.strip() for x in args.parameters.split(",") if x.strip()]
     for label, given in (("--parameters", names), ("--start", start),
                          ("--fixed", fixed or {})):
-        unknown = set(given) - set(CARD_PARAMETERS)
+        unknown = set(given) - set(PARAMETERS)
         if unknown:
             raise FECliError(f"{label}: unknown parameter(s) {sorted(unknown)}; expected "
-                             f"{sorted(CARD_PARAMETERS)}")
+                             f"{sorted(PARAMETERS)}")
     if not names or len(names) > len(symbols):
         raise FECliError(f"--parameters: give one to {len(symbols)} names (one per fitted "
                          f"stiffness), got {names}")

@@ -175,11 +175,17 @@ from identify.slopes import secant_at_load
 from rigidring.errors import DataFileError
 
 from .materials import CARD_PARAMETERS, hlfs_material_cards
+from .model import DIMENSION_PARAMETERS, split_adjustments
+
+#: every parameter a calibration may vary or hold: the card adjustments and the unprinted
+#: dimensions (name -> (unit, meaning))
+PARAMETERS = {**CARD_PARAMETERS, **DIMENSION_PARAMETERS}
 
 __all__ = ["CalibrationError", "Target", "measured_targets", "RigSettings",
            "TANGENTIAL_RIGS", "tangential_rig", "vertical_rig", "secant_at_load",
            "vertical_result", "evaluate", "EvaluationCache", "calibrate", "CalibrationResult",
-           "write_calibrated", "card_change_table", "DEFAULT_PARAMETERS", "DEFAULT_START"]
+           "write_calibrated", "card_change_table", "DEFAULT_PARAMETERS", "DEFAULT_START",
+           "PARAMETERS"]
 
 #: the adjustments the default calibration varies: the carcass stack thickness (not printed),
 #: the under-tread modulus (a suspect card) and the tread compound's modulus
@@ -275,16 +281,27 @@ class RigSettings:
     integration : str, default ``"lugs"``
         Hexahedron rule by part (:data:`fe_backend.tire.model.INTEGRATION`): selectively
         reduced lugs (one-point lugs fold under tangential shear).
-    target_dt_s : float (s) or None, default 1e-5
+    target_dt_s : float (s) or None, default 4e-6
         Mass scaling (the coarse tire's stable step is 2.75 us unscaled; reported); None: no
-        scaling.
+        scaling. 10 us (the default until session 7) added 106 % mass to the shipped tire and
+        546 % to one with an 8 mm tread base; the slow modes of the heavy tire then rang
+        through the short hold and the lateral stiffness depended on the scaling (shipped
+        tire 148-159 N/mm at 10 us against 162-174 at 4 us; 8 mm base 354 against 238).
     vertical_load_N : float (N), default 6000
         Applied load of the vertical ramp (k_tot = this load over the deflection at it,
         Eq. 6-1).
     press_speed_m_per_s : float (m/s), default 0.25
     lateral_speed_m_per_s, longitudinal_speed_m_per_s : float (m/s), defaults 0.05, 0.1
         Rim speeds of the displacement-controlled tangential rigs.
-    hold_s : float (s), default 0.015
+    hold_s : float (s), default 0.04
+    relaxation_alpha_per_s : float (1/s) or None, default 300
+        Dynamic relaxation of the tangential rigs (``relaxation_alpha_per_s`` of
+        :class:`fe_backend.rigs.LateralStiffnessRig` and ``LongitudinalStiffnessRig``: mass-
+        proportional damping on every node from the end of the press through the hold),
+        about critical for the pressed tire's slow lateral mode, so that the held force
+        converges to the static one within the hold (shipped tire at 4 us: within 0.1 % after
+        30 ms) instead of ringing (+-50 N around 420 N without it). The vertical ramp is not
+        damped (its secant is read while pressing).
     inflation_s, settle_s : float (s), defaults 0.02, 0.01
     threads : int, default 1 (not part of :meth:`key`: results are thread-count independent)
     """
@@ -292,12 +309,13 @@ class RigSettings:
     mesh: object = "coarse"
     lug_count: int | None = None
     integration: str = "lugs"
-    target_dt_s: float | None = 1e-5
+    target_dt_s: float | None = 4e-6
     vertical_load_N: float = 6000.0
     press_speed_m_per_s: float = 0.25
     lateral_speed_m_per_s: float = 0.05
     longitudinal_speed_m_per_s: float = 0.1
-    hold_s: float = 0.015
+    hold_s: float = 0.04
+    relaxation_alpha_per_s: float | None = 300.0
     inflation_s: float = 0.02
     settle_s: float = 0.01
     threads: int = 1
@@ -346,8 +364,9 @@ _TIRE_FIELDS = ("mesh", "lug_count", "integration", "target_dt_s", "press_speed_
                 "hold_s", "inflation_s", "settle_s")
 #: the :class:`RigSettings` fields each rig reads
 _RIG_FIELDS = {"k_tot": _TIRE_FIELDS + ("vertical_load_N",),
-               "k_l": _TIRE_FIELDS + ("lateral_speed_m_per_s",),
-               "k_cx": _TIRE_FIELDS + ("longitudinal_speed_m_per_s",)}
+               "k_l": _TIRE_FIELDS + ("lateral_speed_m_per_s", "relaxation_alpha_per_s"),
+               "k_cx": _TIRE_FIELDS + ("longitudinal_speed_m_per_s",
+                                       "relaxation_alpha_per_s")}
 
 #: the tangential rigs at the measured condition: symbol -> (rig class name in
 #: :mod:`fe_backend.rigs`, :class:`RigSettings` speed field, further rig arguments). The
@@ -374,6 +393,7 @@ def tangential_rig(symbol: str, target: Target, settings: RigSettings):
     return cls(pressure_Pa=target.pressure_Pa, load_N=target.load_N,
                **{cls.FORCE_FIELD: target.force_N},
                speed_m_per_s=getattr(settings, speed_field), release_s=0.0,
+               relaxation_alpha_per_s=settings.relaxation_alpha_per_s,
                **extra, **_common(settings))
 
 
@@ -533,6 +553,16 @@ class EvaluationCache:
         atomic_write(self.dir / f"{key}.json", lambda fh: fh.write(text))
 
 
+def _default_value(name: str) -> float:
+    """The shipped value of a parameter: 35 deg for an angle, 1 for a scale, the
+    :class:`TireGeometry` default for a dimension."""
+    if name in DIMENSION_PARAMETERS:
+        from .mesh import TireGeometry
+
+        return float(getattr(TireGeometry.hlfs(), name))
+    return 35.0 if name.endswith("_deg") else 1.0
+
+
 def _to_u(name: str, value: float) -> float:
     return value / _ANGLE_UNIT_DEG if name.endswith("_deg") else math.log(value)
 
@@ -556,7 +586,10 @@ PARAMETER_BOUNDS = {"carcass_crown_angle_deg": (25.0, 45.0),
                     "tread_rubber_modulus_scale": (0.25, 2.0),
                     "lug_rubber_modulus_scale": (0.25, 2.0),
                     "sidewall_rubber_modulus_scale": (0.5, 2.0),
-                    "under_tread_modulus_scale": (0.5, 13.0)}
+                    "under_tread_modulus_scale": (0.5, 13.0),
+                    "rim_flange_height_m": (0.010, 0.060),
+                    "tread_base_m": (0.006, 0.025),
+                    "sidewall_rubber_m": (0.004, 0.020)}
 
 
 def _clip_u(name: str, u: float, bounds: Mapping | None = None) -> float:
@@ -600,7 +633,8 @@ def calibrate(parameters: Sequence[str] = DEFAULT_PARAMETERS, start: Mapping | N
 
     Parameters
     ----------
-    parameters : names in :data:`CARD_PARAMETERS` (at most one per calibrated symbol)
+    parameters : names in :data:`PARAMETERS` (card adjustments and unprinted dimensions; at
+        most one per calibrated symbol)
     start : {name: value}, default :data:`DEFAULT_START` (or 1 for a scale, 35 deg for an
         angle)
     settings : RigSettings, default ``RigSettings()`` (the measured-condition rig settings)
@@ -645,17 +679,17 @@ def calibrate(parameters: Sequence[str] = DEFAULT_PARAMETERS, start: Mapping | N
     if not names or len(names) > len(symbols) or len(set(names)) != len(names):
         raise ValueError(f"calibrate: give one to {len(symbols)} distinct parameters (one per "
                          f"fitted stiffness {list(symbols)}), got {names}")
-    for n in names:
-        if n not in CARD_PARAMETERS:
+    for n in (*names, *(fixed or {})):
+        if n not in PARAMETERS:
             raise ValueError(f"calibrate: unknown parameter {n!r}; expected names from "
-                             f"{sorted(CARD_PARAMETERS)}")
+                             f"{sorted(PARAMETERS)}")
     if not (0 < tolerance < 1):
         raise ValueError(f"calibrate: tolerance must be in (0, 1), got {tolerance!r}")
     st = settings if settings is not None else RigSettings()
     tg = dict(targets) if targets is not None else measured_targets()
     fixed = dict(DEFAULT_FIXED if fixed is None else fixed)
     fixed = {k: v for k, v in fixed.items() if k not in names}
-    base = {n: DEFAULT_START.get(n, 35.0 if n.endswith("_deg") else 1.0) for n in names}
+    base = {n: DEFAULT_START.get(n, _default_value(n)) for n in names}
     base.update({n: v for n, v in (start or {}).items() if n in names})
     bnd = dict(PARAMETER_BOUNDS)
     bnd.update(bounds or {})
@@ -796,12 +830,20 @@ def _bounded_step(J, r, lam, u, u_lo, u_hi, max_step):
 def card_change_table(parameters: Mapping[str, float], cards: dict | None = None) -> list[dict]:
     """Rows ``{"card", "quantity", "printed", "calibrated", "unit", "change_1"}`` comparing the
     printed cards with the cards after ``parameters`` (SI values; ``change_1`` is the relative
-    change, None for angles)."""
+    change, None for angles); a dimension of :data:`DIMENSION_PARAMETERS` is compared with
+    its shipped (assumed, unprinted) value under the card ``"dimension (not printed)"``."""
     from .materials import adjust_cards
 
+    from .mesh import TireGeometry
+
     printed = cards if cards is not None else hlfs_material_cards()
-    new = adjust_cards(printed, parameters)
-    rows = []
+    card_adj, dims = split_adjustments(parameters)
+    new = adjust_cards(printed, card_adj)
+    shipped = TireGeometry.hlfs()
+    rows = [{"card": "dimension (not printed)", "quantity": k,
+             "printed": float(getattr(shipped, k)), "calibrated": v, "unit": "m",
+             "change_1": v / float(getattr(shipped, k)) - 1.0}
+            for k, v in sorted(dims.items()) if v != getattr(shipped, k)]
     for pid in sorted(printed):
         for key, unit in (("C10_Pa", "Pa"), ("C01_Pa", "Pa"), ("parent_E_Pa", "Pa"),
                           ("layer1_E_Pa", "Pa"), ("layer2_E_Pa", "Pa"),
@@ -843,7 +885,7 @@ def write_calibrated(result: CalibrationResult, path=None, *, verification: Mapp
                       "the measured values; rigs in fe_backend.rigs with the settings below"),
         "parameters": dict(result.parameters),
         "start": dict(result.start),
-        "parameter_meaning": {k: CARD_PARAMETERS[k][1] for k in result.parameters},
+        "parameter_meaning": {k: PARAMETERS[k][1] for k in result.parameters},
         "card_changes": card_change_table(result.parameters),
         "targets_N_per_m": {s: t["value_N_per_m"] for s, t in result.targets.items()},
         "target_conditions": result.targets,

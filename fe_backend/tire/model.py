@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import csv
 import json
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -26,7 +26,7 @@ from .solver import ExplicitModel, RigidBody
 
 __all__ = ["MembraneThickness", "TireFEModel", "hlfs_tire", "hlfs_sidewall_damping",
            "rubber_cards", "laminate_cards", "MATERIAL_SETS", "calibrated_set",
-           "CALIBRATED_PATH", "INTEGRATION"]
+           "CALIBRATED_PATH", "INTEGRATION", "DIMENSION_PARAMETERS", "split_adjustments"]
 
 #: ``hlfs_tire(material_set=...)``: the printed cards, or the cards adjusted by the calibration
 #: to the measured stiffnesses (:mod:`fe_backend.tire.calibrate`, package data
@@ -34,6 +34,28 @@ __all__ = ["MembraneThickness", "TireFEModel", "hlfs_tire", "hlfs_sidewall_dampi
 MATERIAL_SETS = ("printed", "calibrated")
 
 CALIBRATED_PATH = Path(__file__).parent / "data" / "hlfs_calibrated.json"
+
+#: the tire's unprinted dimensions (:class:`TireGeometry` fields, m) that a calibrated set may
+#: hold beside the card adjustments (:data:`fe_backend.tire.materials.CARD_PARAMETERS`):
+#: name -> (unit, meaning). The study prints none of them; the shipped values are assumptions.
+DIMENSION_PARAMETERS = {
+    "rim_flange_height_m": (
+        "m", "height above the bead seat up to which the lower sidewall is tied to the rim "
+        "(bead bundle, apex and ply turn-ups against the flange; 0.025 m shipped)"),
+    "tread_base_m": (
+        "m", "rubber thickness between the crown plies and the lug roots (the under-tread "
+        "layer of card 2; 0.015 m shipped)"),
+    "sidewall_rubber_m": (
+        "m", "rubber thickness outside the carcass on the flanks (0.008 m shipped)"),
+}
+
+
+def split_adjustments(adjustments) -> tuple[dict, dict]:
+    """``(card adjustments, dimensions)``: a parameter dict of a calibration split into the
+    card adjustments and the :data:`DIMENSION_PARAMETERS` (TireGeometry fields, m)."""
+    adj = dict(adjustments or {})
+    dims = {k: float(adj.pop(k)) for k in list(adj) if k in DIMENSION_PARAMETERS}
+    return adj, dims
 
 
 def calibrated_set(path=None) -> dict:
@@ -263,10 +285,12 @@ def hlfs_tire(resolution: MeshResolution | str = "coarse", geometry: TireGeometr
     rim_mass_kg : float (kg), default ``hlfs_tire.json`` ``rim_mass_kg`` (30 kg)
     material_set : ``"printed"`` (default: Tables 3-1..3-4 as printed) or ``"calibrated"``
         (the printed cards with the adjustments of :func:`calibrated_set`, fitted to the
-        measured vertical, lateral and longitudinal stiffnesses)
+        measured vertical, lateral and longitudinal stiffnesses; the set's
+        :data:`DIMENSION_PARAMETERS` replace the same fields of ``geometry``)
     card_adjustments : dict, optional
-        Further adjustments (:data:`fe_backend.tire.materials.CARD_PARAMETERS`) applied
-        after the material set's, e.g. by the calibration itself.
+        Further adjustments (:data:`fe_backend.tire.materials.CARD_PARAMETERS`, and
+        :data:`DIMENSION_PARAMETERS` replacing fields of ``geometry``) applied after the
+        material set's, e.g. by the calibration itself.
     integration : str, default ``"lugs"``
         Hexahedron integration by part (:data:`INTEGRATION`): selectively reduced
         integration on the ``"lugs"`` (default: one-point lug hexahedra fold in their
@@ -284,10 +308,15 @@ def hlfs_tire(resolution: MeshResolution | str = "coarse", geometry: TireGeometr
     if material_set not in MATERIAL_SETS:
         raise ValueError(f"material_set must be one of {MATERIAL_SETS}, got {material_set!r}")
     cards = cards if cards is not None else hlfs_material_cards()
-    if material_set == "calibrated":
-        cards = adjust_cards(cards, calibrated_set()["parameters"])
-    if card_adjustments:
-        cards = adjust_cards(cards, card_adjustments)
+    # the calibrated set first, then the further adjustments: a scale in both multiplies, a
+    # dimension in both takes the further value
+    for adj in ((calibrated_set()["parameters"] if material_set == "calibrated" else {}),
+                card_adjustments or {}):
+        card_adj, dims = split_adjustments(adj)
+        if card_adj:
+            cards = adjust_cards(cards, card_adj)
+        if dims:
+            g = replace(g, **dims)
     th = thickness if thickness is not None else MembraneThickness()
     mesh = build_tire_mesh(g, resolution)
     m_rim = float(desc["rim_mass_kg"]) if rim_mass_kg is None else float(rim_mass_kg)

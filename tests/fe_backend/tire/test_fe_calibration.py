@@ -379,3 +379,45 @@ def test_settings_have_one_name():
     gone), and its vertical load is the applied load of Eq. 6-1 (6 kN, Table 6-1)."""
     assert not hasattr(cal, "CheapSettings")
     assert cal.RigSettings().vertical_load_N == 6000.0
+
+
+def test_unprinted_dimensions_are_calibration_parameters_that_build_the_named_geometry():
+    """The unprinted dimensions (:data:`fe_backend.tire.model.DIMENSION_PARAMETERS`) go
+    through the same adjustments as the cards: ``hlfs_tire(card_adjustments=...)`` builds the
+    mesh with that dimension (the crown's rubber is thinner by what the tread base lost),
+    the card-change table lists it against its shipped value, and a closed-form calibration
+    that varies one (in log coordinates, like a scale) recovers it; an unknown name is
+    refused, naming the known ones."""
+    from fe_backend.tire import model
+    from fe_backend.tire.mesh import MeshResolution, TireGeometry
+
+    cards, dims = model.split_adjustments({"tread_base_m": 0.008,
+                                           "tread_rubber_modulus_scale": 0.7})
+    assert cards == {"tread_rubber_modulus_scale": 0.7} and dims == {"tread_base_m": 0.008}
+    tiny = dict(resolution=MeshResolution(n_theta=16, n_section=6),
+                geometry=TireGeometry.hlfs(lug_count=0))
+    a = model.hlfs_tire(**tiny)
+    b = model.hlfs_tire(card_adjustments={"tread_base_m": 0.008}, **tiny)
+    assert a.mesh.geometry.tread_base_m == 0.015 and b.mesh.geometry.tread_base_m == 0.008
+    r_a, r_b = (np.linalg.norm(t.mesh.X[t.mesh.surface_nodes][:, [0, 2]], axis=1).max()
+                for t in (a, b))
+    assert r_a == pytest.approx(r_b, abs=1e-9)  # same outer diameter: the carcass moved out
+    row, = [r for r in cal.card_change_table({"tread_base_m": 0.008})]
+    assert row["quantity"] == "tread_base_m" and row["printed"] == 0.015
+    assert row["change_1"] == pytest.approx(0.008 / 0.015 - 1)
+
+    def fn(adj):  # k ~ base^-1 (vertical), base^-0.5 (lateral), tread modulus
+        t, g = adj["tread_base_m"] / 0.015, adj["tread_rubber_modulus_scale"]
+        return {"k_tot_N_per_m": 300e3 * t**0.8 * g**0.3, "k_l_N_per_m": 200e3 * t**-0.5 * g,
+                "k_cx_N_per_m": float("nan")}
+
+    truth = fn({"tread_base_m": 0.009, "tread_rubber_modulus_scale": 0.8})
+    targets = {s: cal.Target(s, truth[f"{s}_N_per_m"], 193e3, None, None, s)
+               for s in ("k_tot", "k_l")}
+    res = cal.calibrate(("tread_base_m", "tread_rubber_modulus_scale"), targets=targets,
+                        tolerance=0.002, evaluate_fn=fn, symbols=("k_tot", "k_l"), fixed={})
+    assert res.converged
+    assert res.parameters["tread_base_m"] == pytest.approx(0.009, rel=0.01)
+    with pytest.raises(ValueError, match="tread_base_m"):
+        cal.calibrate(("tread_rubber_modulus_scale",), fixed={"tread_bas_m": 0.01},
+                      evaluate_fn=fn, symbols=("k_tot",))

@@ -88,3 +88,39 @@ def test_lateral_rig_on_a_sheared_block_measures_force_over_rim_to_ground_displa
     kt = stable_penalty(solver.mass[tire.mesh.surface_nodes], solver.dt, 0.1).sum()
     k_closed = 1.0 / (flex + 1.0 / kt)
     assert out["k_l_N_per_m"] == pytest.approx(k_closed, rel=0.04)
+
+
+def test_dynamic_relaxation_settles_the_held_force_to_the_static_closed_form():
+    """With mass-proportional damping on every node from the end of the press
+    (``relaxation_alpha_per_s``: dynamic relaxation), the block's held force settles: over
+    the last half of the hold it varies by less than 1 % of its mean, and ``k_l`` still
+    equals the closed form of the test above within 4 % (a node at rest feels no damping
+    force, so the static state is not changed). The force-controlled step-release test
+    refuses it: there the damping would change the free release the test measures."""
+    P, F = 100.0, 60.0
+    kw = dict(pressure_Pa=193e3, load_N=P, lateral_force_N=F, speed_m_per_s=0.02,
+              hold_s=0.04, release_s=0.0, press_speed_m_per_s=0.05, inflation_s=0.005,
+              settle_s=0.005, inflation_alpha_per_s=300.0, sidewall_alpha_per_s=0.0,
+              threads=1)
+    out = LateralStiffnessRig(control="displacement", relaxation_alpha_per_s=300.0,
+                              **kw).run(block_tire())
+    run, h = out["run"], out["history"]
+    assert run["reached_force"] and run["energy_balance_error_1"] < 0.02
+    t_end = run["t_stop_s"] + kw["hold_s"]
+    late = (h["t_s"] >= t_end - kw["hold_s"] / 2) & (h["t_s"] <= t_end)
+    f = h["force_N"][late]
+    assert late.sum() >= 10 and np.ptp(f) < 0.01 * abs(f.mean())
+    A = B_M * B_M
+    E = 2 * MU_PA * (1 + NU)
+    flex = H_M / (MU_PA * A - P) + H_M**3 / (12 * E * B_M**4 / 12)
+    from fe_backend.contact import stable_penalty
+    from fe_backend.tire.solver import ExplicitSolver
+
+    tire = block_tire()
+    solver = ExplicitSolver(tire.explicit_model(), threads=1)
+    kt = stable_penalty(solver.mass[tire.mesh.surface_nodes], solver.dt, 0.1).sum()
+    assert out["k_l_N_per_m"] == pytest.approx(1.0 / (flex + 1.0 / kt), rel=0.04)
+    with pytest.raises(ValueError, match="relaxation_alpha_per_s.*displacement"):
+        LateralStiffnessRig(control="force", relaxation_alpha_per_s=300.0, **kw)
+    with pytest.raises(ValueError, match="relaxation_alpha_per_s"):
+        LateralStiffnessRig(control="displacement", relaxation_alpha_per_s=-1.0, **kw)
