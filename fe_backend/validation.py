@@ -393,12 +393,48 @@ def _targets():
 
 # ---- case runs (one variant each) ---------------------------------------------------------
 
-def _run_vertical(st, material_set):
+#: the structural extension of the FE tire, validated where no calibrated set is shipped
+#: (issue 8): the printed tire with the structural assumptions that the structure study
+#: (``examples/fe_lateral_structure.py``, variant ``combined_ut13_flange50_base8_tread06``)
+#: measured to move the lateral and longitudinal shares. Card 2 (under tread: printed shear
+#: modulus 0.47 MPa, density 596 kg/m^3 against the text's 1224: a suspect card) given the
+#: tread compound's modulus, on an 8 mm tread base (15 mm assumed); the bead region tied to
+#: the rim up to 50 mm (25 mm assumed); the tread compound x0.6 (G 3.8 MPa, still above a
+#: typical lug compound's 1.5-2.3 MPa) to give back the vertical stiffness the stiff base
+#: adds; the carcass cords as a balanced bias-ply pair at 35 deg (the printed 0/90 deg
+#: layers carry no in-plane shear).
+TIRE_EXTENSION = {"carcass_crown_angle_deg": 35.0, "under_tread_modulus_scale": 13.0,
+                  "tread_base_m": 0.008, "rim_flange_height_m": 0.050,
+                  "tread_rubber_modulus_scale": 0.6}
+
+
+def _extension_text(adjustments) -> str:
+    from .tire.calibrate import card_change_table
+
+    rows = card_change_table(adjustments)
+    out = []
+    for r in rows:
+        unit, a, b = r["unit"], r["printed"], r["calibrated"]
+        if unit == "Pa":
+            a, b, unit = a / 1e6, b / 1e6, "MPa"
+        elif unit == "m":
+            a, b, unit = a * 1e3, b * 1e3, "mm"
+        if r["quantity"] == "C01_Pa":
+            continue  # moves with C10
+        out.append(f"{r['card']} {r['quantity'].replace('_Pa', '')} {a:.4g} -> {b:.4g} {unit}")
+    return "; ".join(out)
+
+
+def _tire(rs, material_set, adjustments):
+    return rs.tire(adjustments, material_set=material_set)
+
+
+def _run_vertical(st, material_set, adjustments=None):
     from .tire.calibrate import vertical_result, vertical_rig
 
     tv = _targets()["k_tot"]
     rs = _rig_settings(st)
-    out = vertical_rig(tv, rs).run(rs.tire(material_set=material_set))
+    out = vertical_rig(tv, rs).run(_tire(rs, material_set, adjustments))
     v = vertical_result(out, rs.vertical_load_N)
     run = out["run"]
     if not v["reached_load"]:
@@ -418,14 +454,14 @@ def _rule_name(integration: str) -> str:
     return "selective lugs" if integration == "lugs" else integration
 
 
-def _run_tangential(st, material_set, symbol, integration=None):
+def _run_tangential(st, material_set, symbol, integration=None, adjustments=None):
     import numpy as np
 
     from .tire.calibrate import tangential_rig
 
     tg = _targets()[symbol]
     rs = _rig_settings(st, integration)
-    out = tangential_rig(symbol, tg, rs).run(rs.tire(material_set=material_set))
+    out = tangential_rig(symbol, tg, rs).run(_tire(rs, material_set, adjustments))
     run, h = out["run"], out["history"]
     info = {"pressure_Pa": tg.pressure_Pa, "load_N": tg.load_N, "force_N": tg.force_N,
             "integration": _rule_name(rs.integration),
@@ -433,6 +469,7 @@ def _run_tangential(st, material_set, symbol, integration=None):
             "displacement_hold_m": _finite(run["displacement_hold_m"]),
             "ground_fz_hold_N": _finite(run["ground_fz_hold_N"]),
             f"{symbol}_slope_N_per_m": _finite(run[f"{symbol}_slope_N_per_m"]),
+            "series_shares": run.get("series_shares"),
             **_run_info(run)}
     if not run["reached_force"]:
         f = np.asarray(h["force_N"], dtype=float)
@@ -605,6 +642,8 @@ def _inputs(case: str, variant: str, st: ValidationSettings) -> dict:
         rigs = st.rig_settings().key((_TIRE_CASES[case],))
         if variant == "selective_lugs":
             rigs["integration"] = "lugs"
+        if variant == "structural":
+            rigs["adjustments"] = dict(sorted(TIRE_EXTENSION.items()))
         return {"task": "fe_backend.validation", "version": VERSION, "case": case,
                 "variant": variant, "settings": {"rigs": rigs}}
     keep = {"clayey_loam_sinkage_80kPa": ("plate",),
@@ -629,10 +668,15 @@ def _compute(case, variant, st, cache_dir):
     if case in _TIRE_CASES:
         if variant == "selective_lugs":
             return _run_tangential(st, "printed", _TIRE_CASES[case], integration="lugs")
-        mset = "printed" if variant == "baseline" else "calibrated"
+        mset = "calibrated" if variant == "extended" else "printed"
+        adj = TIRE_EXTENSION if variant == "structural" else None
         if _TIRE_CASES[case] == "k_tot":
-            return _run_vertical(st, mset)
-        return _run_tangential(st, mset, _TIRE_CASES[case])
+            res = _run_vertical(st, mset, adj)
+        else:
+            res = _run_tangential(st, mset, _TIRE_CASES[case], adjustments=adj)
+        if adj is not None:
+            res.setdefault("details", {})["adjustments"] = dict(adj)
+        return res
     if case == "clayey_loam_sinkage_80kPa":
         return _run_sinkage(st, variant)
     if case == "clayey_loam_friction_angle":
@@ -863,6 +907,9 @@ def _cause(case, base, ext, measured):
                 f"{measured / 1e3:.0f}",
                 "printed cards, lug hexahedra selectively integrated "
                 "(hlfs_tire(integration='lugs'))")
+    if case in _TIRE_CASES and ext is not None and bv is not None and ev is not None \
+            and ed.get("adjustments") is not None:
+        return _structural_cause(case, bv, bd, ev, ed, measured)
     if case in _TIRE_CASES and ext is not None and bv is not None and ev is not None:
         from .tire.model import calibrated_set
 
@@ -872,6 +919,43 @@ def _cause(case, base, ext, measured):
                 f"calibration set {moves} and gives {ev / 1e3:.1f} N/mm",
                 f"calibrated FE material set ({moves})")
     return None, None
+
+
+_SHARE_NAMES = (("sidewall", "k_sidewall_N_per_m"), ("tread", "k_tread_N_per_m"),
+                ("contact", "k_contact_N_per_m"))
+
+
+def _shares_text(ss) -> str:
+    return ", ".join(f"{name} {ss[key] / 1e3:.0f}" for name, key in _SHARE_NAMES
+                     if math.isfinite(ss.get(key, float("nan")))) + " N/mm"
+
+
+def _structural_cause(case, bv, bd, ev, ed, measured):
+    """(cause, extended) of a tire case whose extension is the structural one: for the
+    tangential cases, where the printed tire's compliance sits (its series shares, the
+    weakest named) and what the extension changed in each share."""
+    ext = f"structural extension of the printed tire ({_extension_text(ed['adjustments'])})"
+    head = (f"printed cards: {bv / 1e3:.1f} N/mm ({100 * (bv / measured - 1):+.1f} %), "
+            f"measured {measured / 1e3:.0f}")
+    sb, se = bd.get("series_shares"), ed.get("series_shares")
+    if case == "vertical_stiffness" or not sb or not se:
+        return (f"{head}; with the {ext}: {ev / 1e3:.1f} N/mm "
+                f"({100 * (ev / measured - 1):+.1f} %)", ext)
+    finite = [(n, k) for n, k in _SHARE_NAMES[:2] if math.isfinite(sb.get(k, float("nan")))]
+    weak, wk = min(finite, key=lambda nk: sb[nk[1]])
+    gains = ", ".join(f"{n} x{se[k] / sb[k]:.2f}" for n, k in finite
+                      if math.isfinite(se.get(k, float("nan"))))
+    need = 1.0 / (1.0 / measured - 1.0 / sb[wk]) if sb[wk] > measured else float("inf")
+    other = ("; even a rigid other share leaves the total below the measurement"
+             if not math.isfinite(need) else
+             f"; with the {weak} share as it is, the measured total needs the other share at "
+             f"{need / 1e3:.0f} N/mm")
+    return (f"{head}: the rim-to-ground displacement splits into series shares ("
+            f"{_shares_text(sb)}), the weakest the {weak} ({sb[wk] / 1e3:.0f} N/mm){other}. "
+            f"The printed under-tread card (G 0.47 MPa under 30 mm lugs) carries the tread "
+            f"share, the membrane flank and its bead tie the sidewall share. With the {ext}: "
+            f"{_shares_text(se)} ({gains}), total {ev / 1e3:.1f} N/mm "
+            f"({100 * (ev / measured - 1):+.1f} %)", ext)
 
 
 def _evidence(case, res) -> str | None:
@@ -985,6 +1069,9 @@ def run_validation(settings: ValidationSettings | str = "coarse", cases=None, st
                 ext = _stored(store, case, "selective_lugs", st, bed_cache_dir, log,
                               fresh_process, stored_only)
             else:
+                # no calibrated set: the structural extension the structure study found
+                ext = _stored(store, case, "structural", st, bed_cache_dir, log,
+                              fresh_process, stored_only)
                 ext_why = tire_why
         else:
             ext = _stored(store, case, "extended", st, bed_cache_dir, log, fresh_process,
@@ -992,8 +1079,9 @@ def run_validation(settings: ValidationSettings | str = "coarse", cases=None, st
         details = {"settings": _inputs(case, "baseline", st)["settings"],
                    "baseline": _variant(base, "printed tire cards; study soil card")}
         if ext is not None:
-            details["extended"] = _variant(ext, "calibrated set" if tire_ok
-                                           else "selective lug integration")
+            details["extended"] = _variant(ext, "calibrated set" if tire_ok else (
+                "selective lug integration" if ext_why is None else
+                "structural extension (TIRE_EXTENSION)"))
         if ext_why:
             details["extension_status"] = ext_why
         evidence = _evidence(case, base)

@@ -103,7 +103,8 @@ import numpy as np
 from ..tire.model import TireFEModel
 from ..tire.solver import smooth_ramp
 from ._ground import pressed_session, steady_hold
-from .longitudinal import _check_positive, _check_relaxation, tangential_result
+from .longitudinal import (_check_positive, _check_relaxation, series_shares,
+                           tangential_result)
 from .vertical import _jsonable, _make_record
 
 __all__ = ["LateralStiffnessRig", "lateral_compliance_split"]
@@ -264,27 +265,16 @@ def lateral_compliance_split(rig: LateralStiffnessRig, tire: TireFEModel) -> dic
     h = res.history
     t_end = t_stop + rig.hold_s
     force = steady_hold(h["t_s"], h["force_N"], t_stop, t_end)
-    dy = s.x[:, 1] - x0[:, 1]
-    mesh = tire.mesh
     plane = sess.plane
     touching = plane.gap < 0
-    contact = plane.nodes[touching]
-    theta = np.arctan2(mesh.X[:, 0], -mesh.X[:, 2])
-    half = float(np.abs(theta[contact]).max())
-    plies = np.unique(mesh.tri_conn[mesh.tri_part == 7])
-    under = plies[np.abs(theta[plies]) <= half]
+    # rotations held: the rim translates
+    shares = series_shares(sess, 1, s.x[:, 1] - x0[:, 1], force)
     fn = -plane.penalty.k_n[touching] * plane.gap[touching]
     ft = np.linalg.norm(plane.ft[touching], axis=1)
-    rim = float(dy[mesh.bead_nodes].mean())  # rotations held: the rim translates
-    carcass, surface = float(dy[under].mean()), float(dy[contact].mean())
-
-    def k(d):
-        return force / d if d != 0 else float("inf")
-
-    return {"force_N": force, "rim_m": rim, "carcass_m": carcass, "surface_m": surface,
-            "k_l_N_per_m": k(rim), "k_sidewall_N_per_m": k(rim - carcass),
-            "k_tread_N_per_m": k(carcass - surface), "k_contact_N_per_m": k(surface),
-            "contact_half_angle_deg": math.degrees(half), "contact_nodes": int(len(contact)),
+    rim = shares["rim_m"]
+    return {"force_N": force, **shares,
+            "k_l_N_per_m": force / rim if rim != 0 else float("inf"),
+            "contact_nodes": int(touching.sum()),
             "sliding_fraction_1": float(np.mean(ft >= 0.99 * plane.mu * fn)),
             "energy_balance_error_1": sess.energy_balance_error(),
             "ground_fz_N": float(sess.ground_force()[2])}

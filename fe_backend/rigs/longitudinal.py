@@ -168,6 +168,36 @@ def _check_positive(rig, names) -> None:
             raise ValueError(f"{type(rig).__name__}.{name} must be a positive number, got {v!r}")
 
 
+def series_shares(sess, axis: int, d, force_N: float) -> dict:
+    """Where a tangential rim-to-ground displacement comes from, at the end of a hold:
+    ``d`` (n_nodes,) node displacements along ``axis`` since the start of the drive (m,
+    positive along the drive), ``force_N`` the held force. Returns the mean displacements of
+    the rim (``rim_m``: the bead nodes), of the crown-ply nodes (part 7) inside the contact
+    arc (``carcass_m``) and of the tread surface nodes in contact (``surface_m``), and the
+    series stiffnesses ``k_sidewall_N_per_m`` (rim to carcass: the ring's translation and
+    rotation on the sidewall), ``k_tread_N_per_m`` (carcass to contact surface: tread base
+    and lugs) and ``k_contact_N_per_m`` (the contact's own slip), whose compliances add up to
+    that of ``force / rim``; with the contact half-angle (deg)."""
+    import numpy as np
+
+    mesh, plane = sess.tire.mesh, sess.plane
+    contact = plane.nodes[plane.gap < 0]
+    theta = np.arctan2(mesh.X[:, 0], -mesh.X[:, 2])
+    half = float(np.abs(theta[contact]).max()) if len(contact) else 0.0
+    plies = np.unique(mesh.tri_conn[mesh.tri_part == 7])
+    under = plies[np.abs(theta[plies]) <= half]
+    rim = float(d[mesh.bead_nodes].mean())
+    carcass = float(d[under].mean()) if len(under) else float("nan")
+    surface = float(d[contact].mean()) if len(contact) else float("nan")
+
+    def k(dd):
+        return force_N / dd if dd != 0 else float("inf")
+
+    return {"rim_m": rim, "carcass_m": carcass, "surface_m": surface,
+            "k_sidewall_N_per_m": k(rim - carcass), "k_tread_N_per_m": k(carcass - surface),
+            "k_contact_N_per_m": k(surface), "contact_half_angle_deg": math.degrees(half)}
+
+
 def _check_relaxation(rig) -> None:
     a = rig.relaxation_alpha_per_s
     if a is None:
@@ -190,26 +220,30 @@ def tangential_result(rig, tire: TireFEModel) -> dict:
     sess = pressed_session(rig, tire, relax=True)
     s = sess.solver
     x0 = sess.rim_position(rig.AXIS)
+    nodes0 = s.x[:, rig.AXIS].copy()
     load_run, t_stop = sess.drive(rig.AXIS, force_target, rig.speed_m_per_s,
                                   blend_s=rig.blend_s, hold_s=rig.hold_s, max_s=rig.max_s,
                                   baseline_s=rig.baseline_s,
                                   output_interval_s=rig.output_interval_s)
+    sign = 1.0 if rig.speed_m_per_s > 0 else -1.0
+    d_hold = sign * (s.x[:, rig.AXIS] - nodes0)  # at the end of the hold
     runs = [load_run]
     if rig.release_s > 0 and t_stop is not None:
         sess.unrelax()
-        runs.append(sess.release(rig.AXIS, rig.release_s, x0_m=x0,
-                                 sign=1.0 if rig.speed_m_per_s > 0 else -1.0,
+        runs.append(sess.release(rig.AXIS, rig.release_s, x0_m=x0, sign=sign,
                                  output_interval_s=rig.output_interval_s))
     h = join_histories(*runs)
     reached = t_stop is not None
     k = k_slope = float("nan")
     x_hold = f_hold = fz_hold = float("nan")
+    shares = None
     if reached:
         t_end = t_stop + rig.hold_s
         x_hold = steady_hold(h["t_s"], h["displacement_m"], t_stop, t_end)
         f_hold = steady_hold(h["t_s"], h["force_N"], t_stop, t_end)
         fz_hold = steady_hold(h["t_s"], h["ground_fz_N"], t_stop, t_end)
         k = f_hold / x_hold if x_hold > 0 else float("nan")
+        shares = series_shares(sess, rig.AXIS, d_hold, f_hold)
         from identify.slopes import ols_line
 
         up = (h["t_s"] <= t_stop + 1e-12) & (h["force_N"] >= 0.2 * force_target)
@@ -232,7 +266,8 @@ def tangential_result(rig, tire: TireFEModel) -> dict:
            "ground_fz_hold_N": fz_hold, "force_baseline_N": sess.drive_baseline_N,
            f"{sym}_N_per_m": k,
            f"{sym}_slope_N_per_m": k_slope,
-           "t_stop_s": t_stop if reached else None}
+           "t_stop_s": t_stop if reached else None,
+           "series_shares": shares}
     record = _make_record(rig.KIND, cols,
                           {"load_N": rig.load_N, "pressure_Pa": rig.pressure_Pa,
                            "speed_m_per_s": 0.0}, _jsonable(settings),
@@ -289,37 +324,28 @@ def tangential_compliance_split(rig, tire: TireFEModel) -> dict:
     # samples (the rim is still at rest there: the speed ramps up smoothly)
     sign = 1.0 if rig.speed_m_per_s > 0 else -1.0
     d = sign * (s.x[:, axis] - x0[:, axis])
+    shares = series_shares(sess, axis, d, force)
     touching = plane.gap < 0
     contact = plane.nodes[touching]
-    theta = np.arctan2(mesh.X[:, 0], -mesh.X[:, 2])
-    half = float(np.abs(theta[contact]).max())
-    plies = np.unique(mesh.tri_conn[mesh.tri_part == 7])
-    under = plies[np.abs(theta[plies]) <= half]
     fn = np.maximum(-plane.penalty.k_n[touching] * plane.gap[touching], 0.0)
     ft = plane.ft[touching]
     ftn = np.linalg.norm(ft, axis=1)
     # the stick spring pulls a node back: f_t = -k_t (elastic tangential offset)
     stick = float(np.mean(-sign * ft[:, axis] / plane.penalty.k_t[touching]))
-    rim = float(d[mesh.bead_nodes].mean())
-    carcass, surface = float(d[under].mean()), float(d[contact].mean())
     lug_hex = mesh.hex_conn[mesh.hex_part == 1]
     lug_nodes = np.unique(lug_hex)
     in_lug = np.isin(contact, lug_nodes)
     n_lugs = _lug_blocks_touched(lug_hex, contact[in_lug])
-
-    def k(dd):
-        return force / dd if dd != 0 else float("inf")
-
-    return {"force_N": force, "rim_m": rim, "carcass_m": carcass, "surface_m": surface,
-            "stick_m": stick, "sliding_m": surface - stick,
-            "k_N_per_m": k(rim), "k_sidewall_N_per_m": k(rim - carcass),
-            "k_tread_N_per_m": k(carcass - surface), "k_contact_N_per_m": k(surface),
+    rim = shares["rim_m"]
+    return {"force_N": force, **shares,
+            "stick_m": stick, "sliding_m": shares["surface_m"] - stick,
+            "k_N_per_m": force / rim if rim != 0 else float("inf"),
             "fz_press_stop_N": fz_stop,
             "fz_drive_start_N": float(h["ground_fz_N"][0]) if len(h["ground_fz_N"]) else
             float("nan"),
             "fz_hold_N": fz_hold, "force_baseline_N": sess.drive_baseline_N,
             "baseline_samples": int(len(baseline.history["t_s"])),
-            "contact_half_angle_deg": math.degrees(half), "contact_nodes": int(len(contact)),
+            "contact_nodes": int(len(contact)),
             "contact_lug_nodes": int(in_lug.sum()), "contact_lugs": n_lugs,
             "max_node_share_1": float(fn.max() / fn.sum()) if fn.sum() > 0 else float("nan"),
             "sliding_fraction_1": float(np.mean(ftn >= 0.99 * plane.mu * fn)),

@@ -105,16 +105,36 @@ def test_lateral_on_soil_tiny(store):
 
 
 def test_tire_extension_absent_is_stated(doc):
-    """No calibrated FE material set is shipped: the vertical case has the baseline only
-    and says why there is no extended model."""
+    """No calibrated FE material set is shipped: the tire cases carry the structural
+    extension instead (:data:`fe_backend.validation.TIRE_EXTENSION`, applied to the printed
+    tire), say so, and name what it changes; the tangential case's cause gives the series
+    shares of its compliance in both models, and the after-value is the extended run's."""
     from fe_backend.tire.model import CALIBRATED_PATH
+    from fe_backend.validation import TIRE_EXTENSION
 
     e = doc["cases"]["vertical_stiffness"]
     if CALIBRATED_PATH.is_file():
         assert e["simulated_after"] > 0
-    else:
-        assert "simulated_after" not in e
-        assert "no calibrated FE material set" in e["details"]["extension_status"]
+        return
+    assert "no calibrated FE material set" in e["details"]["extension_status"]
+    for name in ("vertical_stiffness", "longitudinal_stiffness"):
+        c = doc["cases"][name]
+        ext = c["details"]["extended"]
+        assert ext["adjustments"] == TIRE_EXTENSION
+        if c["simulated"] is None or ext["value"] is None:
+            continue
+        assert c["simulated_after"] == ext["value"] and 20e3 < ext["value"] < 5e6
+        assert "structural extension" in c["extended"] and "tread_base_m 15 -> 8 mm" in \
+            c["extended"]
+        if name == "longitudinal_stiffness":
+            assert "series shares" in c["cause"] and "sidewall" in c["cause"]
+            shares = c["details"]["baseline"]["series_shares"]
+            total = 1.0 / sum(1.0 / shares[k] for k in ("k_sidewall_N_per_m",
+                                                        "k_tread_N_per_m",
+                                                        "k_contact_N_per_m"))
+            # the shares are the force over each part of the rim's travel: in series they
+            # give force / rim travel, within the MSER mean's difference from the end state
+            assert total == pytest.approx(c["simulated"], rel=0.03)
 
 
 def test_rerun_comes_from_the_store(doc, store):
@@ -337,3 +357,25 @@ def test_stress_case_rolls_its_own_tire_and_its_key_says_which():
     assert _inputs("soil_stress_200mm", "baseline", lugged)["settings"]["coupled_mesh"] == \
         lugged.stress_mesh
     assert PRESETS["coarse"].stress_mesh["n_lug"] == 1  # the lugged quick tire
+
+
+def test_structural_cause_names_the_weakest_series_share_and_what_the_other_must_be():
+    """The tangential cause composed from two runs' series shares: the weakest share of the
+    printed tire is named, the other share the measured total would need with it is
+    1 / (1 / k_measured - 1 / k_weak) (here 1 / (1/305 - 1/400) = 1284 N/mm), and each
+    share's gain under the extension is its ratio."""
+    from fe_backend.validation import TIRE_EXTENSION, _structural_cause
+
+    def sh(sw, tr):
+        return {"k_sidewall_N_per_m": sw, "k_tread_N_per_m": tr, "k_contact_N_per_m": 2e7}
+
+    bd = {"series_shares": sh(400e3, 500e3)}
+    ed = {"series_shares": sh(500e3, 1000e3), "adjustments": TIRE_EXTENSION}
+    cause, ext = _structural_cause("lateral_stiffness", 220e3, bd, 330e3, ed, 305e3)
+    assert "weakest the sidewall (400 N/mm)" in cause
+    assert "other share at 1284 N/mm" in cause
+    assert "sidewall x1.25, tread x2.00" in cause and "+8.2 %" in cause
+    assert "under tread C10" in ext and "tread_base_m 15 -> 8 mm" in ext
+    bd = {"series_shares": sh(250e3, 900e3)}  # weak share below the measured total
+    cause, _ = _structural_cause("lateral_stiffness", 200e3, bd, 330e3, ed, 305e3)
+    assert "even a rigid other share" in cause
