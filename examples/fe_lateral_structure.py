@@ -133,6 +133,27 @@ VARIANTS = {
         "ours (see the single variants)",
         geometry={"rim_flange_height_m": 0.050, "tread_base_m": 0.008},
         adjustments={"under_tread_modulus_scale": 13.0, "tread_rubber_modulus_scale": 0.75}),
+    "extension_flank2": Variant(
+        "NOT one change: the validation's structural extension (under tread x13 on an 8 mm "
+        "base, 50 mm tie, tread x0.6) with the flank's carcass stack twice as thick (ply "
+        "turn-ups, chafers: the crown's carcass unchanged)",
+        "ours (see the single variants)",
+        geometry={"rim_flange_height_m": 0.050, "tread_base_m": 0.008},
+        adjustments={"under_tread_modulus_scale": 13.0, "tread_rubber_modulus_scale": 0.6,
+                     "flank_carcass_thickness_scale": 2.0}),
+    "extension_flank3_w8": Variant(
+        "NOT one change: the structural extension with the flank's carcass stack x3 and the "
+        "8.00 in rim",
+        "ours (see the single variants)",
+        geometry={"rim_flange_height_m": 0.050, "tread_base_m": 0.008, "rim_width_m": 0.2032},
+        adjustments={"under_tread_modulus_scale": 13.0, "tread_rubber_modulus_scale": 0.6,
+                     "flank_carcass_thickness_scale": 3.0}),
+    "extension_flank3_w8_ut6": Variant(
+        "NOT one change: extension_flank3_w8 with the under tread x6 instead of x13",
+        "ours (see the single variants)",
+        geometry={"rim_flange_height_m": 0.050, "tread_base_m": 0.008, "rim_width_m": 0.2032},
+        adjustments={"under_tread_modulus_scale": 6.0, "tread_rubber_modulus_scale": 0.6,
+                     "flank_carcass_thickness_scale": 3.0}),
     "rim_w8": Variant(
         "8.00 in rim (7.00 in shipped): beads 25 mm further apart",
         "ours: the study gives no rim width",

@@ -255,7 +255,11 @@ _NOT_READ = {"vertical_stiffness": ("fe_backend/soil/",),
              "lateral_stiffness": ("fe_backend/soil/",),
              "longitudinal_stiffness": ("fe_backend/soil/",),
              "clayey_loam_sinkage_80kPa": ("fe_backend/tire/data/",),
-             "clayey_loam_friction_angle": ("fe_backend/tire/data/",)}
+             "clayey_loam_friction_angle": ("fe_backend/tire/data/",),
+             # the coupled cases roll the printed tire (_coupled_tire(st, "printed"))
+             "soil_stress_200mm": ("fe_backend/tire/data/",),
+             "lateral_stiffness_on_soil": ("fe_backend/tire/data/",),
+             "multipass_rrc": ("fe_backend/tire/data/",)}
 
 
 def _case_files(case: str, files: dict) -> dict:
@@ -674,8 +678,15 @@ def _compute(case, variant, st, cache_dir):
             res = _run_vertical(st, mset, adj)
         else:
             res = _run_tangential(st, mset, _TIRE_CASES[case], adjustments=adj)
+        if variant == "extended":  # the calibrated set's adjustments, for the cause
+            from .tire.model import calibrated_set
+
+            adj = calibrated_set()["parameters"]
         if adj is not None:
             res.setdefault("details", {})["adjustments"] = dict(adj)
+            res["details"]["model"] = ("calibrated set (hlfs_calibrated.json)"
+                                       if variant == "extended" else
+                                       "structural extension (TIRE_EXTENSION)")
         return res
     if case == "clayey_loam_sinkage_80kPa":
         return _run_sinkage(st, variant)
@@ -934,7 +945,9 @@ def _structural_cause(case, bv, bd, ev, ed, measured):
     """(cause, extended) of a tire case whose extension is the structural one: for the
     tangential cases, where the printed tire's compliance sits (its series shares, the
     weakest named) and what the extension changed in each share."""
-    ext = f"structural extension of the printed tire ({_extension_text(ed['adjustments'])})"
+    what = ("calibrated set" if str(ed.get("model", "")).startswith("calibrated") else
+            "structural extension")
+    ext = f"{what} of the printed tire ({_extension_text(ed['adjustments'])})"
     head = (f"printed cards: {bv / 1e3:.1f} N/mm ({100 * (bv / measured - 1):+.1f} %), "
             f"measured {measured / 1e3:.0f}")
     sb, se = bd.get("series_shares"), ed.get("series_shares")

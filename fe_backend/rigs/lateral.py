@@ -63,8 +63,10 @@ share alone is below the 305 N/mm target, so no single change can close the gap:
 Session 5 (13 Dec 2026; ``examples/fe_lateral_structure.py``: one structural assumption changed
 at a time, the calibration's measured-condition rigs :class:`fe_backend.tire.calibrate.
 RigSettings`, coarse mesh, selectively integrated lugs, 10 us mass scaling, crown 35 deg;
-k_tot by Eq. 6-1 at 103 kPa; loaded machine). In N/mm, k_tot / k_l (sidewall share, tread
-share) / k_cx, measured 250 / 305 / 302:
+k_tot by Eq. 6-1 at 103 kPa; loaded machine; 10 us mass scaling and a 15 ms hold without
+dynamic relaxation: the k_l figures of this paragraph carry the hold's ringing, up to +-10 %,
+and are superseded by the session-7 figures in :mod:`fe_backend.tire.calibrate`). In N/mm,
+k_tot / k_l (sidewall share, tread share) / k_cx, measured 250 / 305 / 302:
 
 * shipped model: 254.9 / 160.5 (303, 348) / 209.9; contact share 17400 (no slip): both
   shares are about half of what 305 N/mm in series needs (about 600 each);

@@ -65,8 +65,9 @@ def register(sub) -> None:
         "the change from the printed cards.")
     c.add_argument("--mesh", choices=_PRESETS, default="coarse",
                    help="mesh preset (default coarse)")
-    c.add_argument("--target-dt-s", type=float, default=1e-5, metavar="DT",
-                   help="mass-scaling target time step in s (default 1e-5; 0 for none)")
+    c.add_argument("--target-dt-s", type=float, default=None, metavar="DT",
+                   help="mass-scaling target time step in s (default: the rig settings', "
+                   "fe_backend.tire.calibrate.RigSettings.target_dt_s, 4e-6; 0 for none)")
     c.add_argument("--tolerance", type=float, default=0.05, metavar="FRAC",
                    help="stop when every |k / k_measured - 1| is below this (default 0.05)")
     c.add_argument("--max-evaluations", type=int, default=16, metavar="N",
@@ -203,7 +204,7 @@ def _vertical(args) -> int:
 
 
 def _calibrate(args) -> int:
-    if args.target_dt_s < 0:
+    if args.target_dt_s is not None and args.target_dt_s < 0:
         raise FECliError(f"--target-dt-s must be >= 0 (s), got {args.target_dt_s}")
     if not 0 < args.tolerance < 1:
         raise FECliError(f"--tolerance must be in (0, 1), got {args.tolerance}")
@@ -248,12 +249,13 @@ def _calibrate(args) -> int:
     unknown = set(start) - set(names)
     if unknown:
         raise FECliError(f"--start: {sorted(unknown)} not among the varied parameters {names}")
-    settings = RigSettings(mesh=args.mesh, target_dt_s=args.target_dt_s or None,
-                           threads=args.threads)
+    from dataclasses import replace
+
+    settings = RigSettings(mesh=args.mesh, threads=args.threads)
+    if args.target_dt_s is not None:
+        settings = replace(settings, target_dt_s=args.target_dt_s or None)
     jac = None
     if args.jacobian_mesh is not None:
-        from dataclasses import replace
-
         jac = replace(settings, mesh=_mesh_spec(args.jacobian_mesh))
     try:
         res = calibrate(names, start=start, settings=settings, tolerance=args.tolerance,

@@ -150,6 +150,42 @@ on the vertical alone (the flange tie and the rim width act on the lateral alone
 rubber on both), and the coarse k_cx is not mesh-converged (``standard`` 124 N/mm). No
 calibrated set is shipped.
 
+Status, session 7 (14 Dec 2026, coarse, one thread on an idle core). The session 4-5 lateral
+figures above were measured with 10 us mass scaling (106 % added mass on the shipped tire,
+546 % with an 8 mm tread base) and a 15 ms hold: the heavy tire's slow lateral mode rang
+through the hold (+-50 N around 420 N, the pressed tire bouncing +-150 N vertically) and the
+MSER mean of a part-cycle gave k_l values that depended on the scaling (8 mm base, tread
+x0.6: 354.0 N/mm at 10 us, 237.9 at 4 us, 248.9 at 2.5 us). The rig settings now use 4 us
+(8 % added mass on the shipped tire), a 40 ms hold and dynamic relaxation of the tangential
+rigs (``relaxation_alpha_per_s`` 300 1/s: the held force converges, shipped tire 482.9 N at
+2.978 mm, k_l 162.2 N/mm, against 162.7 from a 60 ms mean of the ringing hold). Re-measured
+(``examples/fe_lateral_structure.py``, N/mm, k_tot / k_l (sidewall, tread share) / k_cx):
+shipped 253.7 / 162.3 (301, 357) / 215.9; under tread x13 351.1 / 195.2 (286, 666) / 387.8;
+50 mm flange tie 262.8 / 182.3 (363, 370) / 219.9; carcass stack x2 303.2 / 187.3 (425, 337);
+under tread x13 + 50 mm tie + tread x0.6 311.7 / 222.5 (389, 529); the same on an 8 mm tread
+base 264.6 / 220.0 (352, 591) / 286.1 (the validation's structural extension). The session
+5 probe's "k_l 320.4" was the ringing. The sidewall share is the limit: every variant keeps
+it at 290-430 N/mm, while 305 N/mm in series with a 600 N/mm tread share needs about 620.
+The membrane flank (no bending stiffness, as in the study) with its pressure stiffness and a
+short bead tie cannot give that; the levers measured (tie height, carcass thickness, rim
+width) add 10-40 % each and the carcass thickness raises k_tot as fast. The belt rigs (static, relaxed: ring translation and rotation on the
+sidewall) place the deficit against the study's own FE tables at 193 kPa: k_by 594 kN/m
+(study 1250), k_bgamma 121 kN m/rad (study 207), i.e. a contact-point sidewall share
+``1 / (1 / k_by + R^2 / k_bgamma)`` of 318 N/mm against the study's 605 (R = 0.42 m); per
+change: carcass stack x2 681 / 190, 50 mm tie 733 / 149, 8.00 in rim 659 / 126, card-7 cord
+E and G exchanged 615 / 106, shape exponent 2.5 or 5 within 4 %. The carcass thickness is
+the strongest lever on the flank but stiffens the crown band (k_tot +20 %), so the flank's
+stack has its own factor, ``flank_carcass_thickness_scale`` (ply turn-ups, chafers and
+fillers that a bias-ply flank carries and the crown does not), and the rim width is open
+to the calibration (:data:`fe_backend.tire.model.DIMENSION_PARAMETERS`). Measured with the
+structural extension (under tread x13 on an 8 mm base, 50 mm tie, tread x0.6): flank x2
+279.3 / 273.1 (493, 616) / 294.5; flank x3 with the 8.00 in rim 295.7 / 302.4 (617, 594) /
+288.0; the same with the under tread x6 268.3 / 264.9 (523, 539) / 241.9. The calibration
+from there (``rigidring fe calibrate --parameters tread_base_m,flank_carcass_thickness_scale,
+tread_rubber_modulus_scale --fixed under_tread_modulus_scale=13 --fixed
+rim_flange_height_m=0.05 --fixed rim_width_m=0.2032``) is recorded in the shipped set's file
+when it met the targets (``hlfs_calibrated.json``: parameters, card changes, evaluations).
+
 References
 ----------
 Sharifi, M. (2020). Modelling and validation of agricultural tire-terrain interaction. MASc
@@ -583,13 +619,15 @@ PARAMETER_BOUNDS = {"carcass_crown_angle_deg": (25.0, 45.0),
                     "carcass_cord_modulus_scale": (1 / 3, 3.0),
                     "carcass_parent_modulus_scale": (1 / 3, 3.0),
                     "carcass_thickness_scale": (0.5, 3.0),
+                    "flank_carcass_thickness_scale": (0.5, 3.0),
                     "tread_rubber_modulus_scale": (0.25, 2.0),
                     "lug_rubber_modulus_scale": (0.25, 2.0),
                     "sidewall_rubber_modulus_scale": (0.5, 2.0),
                     "under_tread_modulus_scale": (0.5, 13.0),
                     "rim_flange_height_m": (0.010, 0.060),
                     "tread_base_m": (0.006, 0.025),
-                    "sidewall_rubber_m": (0.004, 0.020)}
+                    "sidewall_rubber_m": (0.004, 0.020),
+                    "rim_width_m": (0.1524, 0.2032)}
 
 
 def _clip_u(name: str, u: float, bounds: Mapping | None = None) -> float:
@@ -848,7 +886,7 @@ def card_change_table(parameters: Mapping[str, float], cards: dict | None = None
         for key, unit in (("C10_Pa", "Pa"), ("C01_Pa", "Pa"), ("parent_E_Pa", "Pa"),
                           ("layer1_E_Pa", "Pa"), ("layer2_E_Pa", "Pa"),
                           ("layer1_angle_deg", "deg"), ("layer2_angle_deg", "deg"),
-                          ("thickness_scale", "1")):
+                          ("thickness_scale", "1"), ("flank_thickness_scale", "1")):
             if key not in printed[pid] and key not in new[pid]:
                 continue
             a = float(printed[pid].get(key, 1.0))

@@ -268,6 +268,11 @@ CARD_PARAMETERS = {
         "cord layers; not printed, assumed 1 mm each: fe_backend.tire.model."
         "MembraneThickness): the carcass membrane's stiffness and mass per area scale with "
         "it (under the crown the belt plies of card 7 are unchanged)"),
+    "flank_carcass_thickness_scale": (
+        "1", "factor on the card-6 carcass stack's thicknesses in the flank alone (part 6, "
+        "bead to shoulder; on top of carcass_thickness_scale): the ply turn-ups, chafers and "
+        "bead fillers that a bias-ply flank carries beside the carcass plies, which the "
+        "crown does not (the carcass under the crown is unchanged)"),
     "sidewall_rubber_modulus_scale": (
         "1", "factor on C10 and C01 of the sidewall rubber (cards 4, 5)"),
     "lug_rubber_modulus_scale": (
@@ -310,6 +315,8 @@ def adjust_cards(cards: dict, parameters: dict) -> dict:
             out[6]["parent_E_Pa"] *= f
         elif name == "carcass_thickness_scale":
             out[6]["thickness_scale"] = out[6].get("thickness_scale", 1.0) * f
+        elif name == "flank_carcass_thickness_scale":
+            out[6]["flank_thickness_scale"] = out[6].get("flank_thickness_scale", 1.0) * f
         elif name in ("under_tread_modulus_scale", "lug_rubber_modulus_scale"):
             pid = 2 if name == "under_tread_modulus_scale" else 1
             out[pid]["C10_Pa"] *= f

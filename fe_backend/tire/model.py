@@ -47,6 +47,9 @@ DIMENSION_PARAMETERS = {
         "layer of card 2; 0.015 m shipped)"),
     "sidewall_rubber_m": (
         "m", "rubber thickness outside the carcass on the flanks (0.008 m shipped)"),
+    "rim_width_m": (
+        "m", "rim width between the flanges (7.00 in = 0.1778 m shipped; the study gives the "
+        "rim diameter only)"),
 }
 
 
@@ -131,15 +134,19 @@ def laminate_cards(cards: dict, thickness: MembraneThickness) -> dict[int, Lamin
     """Laminates by part id: 6 = card 6 (sidewall carcass); 7 = card 6 + card 7 stacked (the
     carcass runs under the crown, the belt plies lie on it), with the mass-weighted density.
     A card-6 ``thickness_scale`` (set by the ``carcass_thickness_scale`` adjustment)
-    multiplies the carcass parent and layer thicknesses of ``thickness``."""
+    multiplies the carcass parent and layer thicknesses of ``thickness``; a card-6
+    ``flank_thickness_scale`` (``flank_carcass_thickness_scale``) multiplies them once more in
+    the flank (part 6) alone."""
     c6, c7 = cards[6], cards[7]
     f6 = float(c6.get("thickness_scale", 1.0))  # carcass_thickness_scale (adjust_cards)
+    fl = f6 * float(c6.get("flank_thickness_scale", 1.0))
     l6 = _layers(c6, f6 * thickness.carcass_parent_m, f6 * thickness.carcass_layer_m)
+    flank = _layers(c6, fl * thickness.carcass_parent_m, fl * thickness.carcass_layer_m)
     l7 = _layers(c7, thickness.plies_parent_m, thickness.plies_layer_m)
     t6 = sum(layer.thickness_m for layer in l6)
     t7 = sum(layer.thickness_m for layer in l7)
     rho7 = (c6["density_kg_m3"] * t6 + c7["density_kg_m3"] * t7) / (t6 + t7)
-    return {6: Laminate(l6, c6["density_kg_m3"], "6 sidewall carcass"),
+    return {6: Laminate(flank, c6["density_kg_m3"], "6 sidewall carcass"),
             7: Laminate(l6 + l7, rho7, "7 carcass + belt plies")}
 
 

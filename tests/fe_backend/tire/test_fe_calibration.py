@@ -288,6 +288,16 @@ def test_carcass_thickness_and_under_tread_adjustments_scale_what_they_name():
     assert lugs[2]["C10_Pa"] == pytest.approx(1.5 * cards[2]["C10_Pa"])
     assert lugs[3]["C01_Pa"] == pytest.approx(1.5 * cards[3]["C01_Pa"])
     assert cal.PARAMETER_BOUNDS["lug_rubber_modulus_scale"] == (0.25, 2.0)
+    # the flank alone: part 6's stack x f on top of the carcass factor, the crown's unchanged
+    fl = adjust_cards(cards, {"carcass_thickness_scale": 1.5,
+                              "flank_carcass_thickness_scale": 2.0})
+    l2 = laminate_cards(fl, th)
+    assert np.allclose(l2[6].membrane_stiffness(), 3.0 * l0[6].membrane_stiffness(), rtol=1e-12)
+    assert np.allclose(l2[7].membrane_stiffness(), 1.5 * l0[6].membrane_stiffness() + A7_plies,
+                       rtol=1e-12)
+    rows = {(r["card"].split()[0], r["quantity"]): r for r in cal.card_change_table(
+        {"flank_carcass_thickness_scale": 2.0})}
+    assert rows[("6", "flank_thickness_scale")]["change_1"] == pytest.approx(1.0)
 
 
 def test_calibration_stays_inside_the_parameter_bounds():
