@@ -154,6 +154,24 @@ VARIANTS = {
         geometry={"rim_flange_height_m": 0.050, "tread_base_m": 0.008, "rim_width_m": 0.2032},
         adjustments={"under_tread_modulus_scale": 6.0, "tread_rubber_modulus_scale": 0.6,
                      "flank_carcass_thickness_scale": 3.0}),
+    "extension_flank3_w8_sw05": Variant(
+        "NOT one change: extension_flank3_w8 with the sidewall rubber (cards 4, 5) x0.5: a "
+        "lever on the structural share of the vertical stiffness, which matters more at the "
+        "vertical test's 103 kPa than at the lateral test's 193 kPa?",
+        "ours (see the single variants)",
+        geometry={"rim_flange_height_m": 0.050, "tread_base_m": 0.008, "rim_width_m": 0.2032},
+        adjustments={"under_tread_modulus_scale": 13.0, "tread_rubber_modulus_scale": 0.6,
+                     "flank_carcass_thickness_scale": 3.0,
+                     "sidewall_rubber_modulus_scale": 0.5}),
+    "extension_flank3_w8_shape25": Variant(
+        "NOT one change: extension_flank3_w8 with a rounder section (super-ellipse exponent "
+        "2.5 instead of 3.5): the crown's transverse curvature sets how fast the contact "
+        "patch, and with it the pressure's share of k_tot, grows with deflection",
+        "ours: the study prints no section shape",
+        geometry={"rim_flange_height_m": 0.050, "tread_base_m": 0.008, "rim_width_m": 0.2032,
+                  "shape_exponent": 2.5},
+        adjustments={"under_tread_modulus_scale": 13.0, "tread_rubber_modulus_scale": 0.6,
+                     "flank_carcass_thickness_scale": 3.0}),
     "rim_w8": Variant(
         "8.00 in rim (7.00 in shipped): beads 25 mm further apart",
         "ours: the study gives no rim width",

@@ -399,17 +399,20 @@ def _targets():
 
 #: the structural extension of the FE tire, validated where no calibrated set is shipped
 #: (issue 8): the printed tire with the structural assumptions that the structure study
-#: (``examples/fe_lateral_structure.py``, variant ``combined_ut13_flange50_base8_tread06``)
-#: measured to move the lateral and longitudinal shares. Card 2 (under tread: printed shear
-#: modulus 0.47 MPa, density 596 kg/m^3 against the text's 1224: a suspect card) given the
-#: tread compound's modulus, on an 8 mm tread base (15 mm assumed); the bead region tied to
-#: the rim up to 50 mm (25 mm assumed); the tread compound x0.6 (G 3.8 MPa, still above a
-#: typical lug compound's 1.5-2.3 MPa) to give back the vertical stiffness the stiff base
-#: adds; the carcass cords as a balanced bias-ply pair at 35 deg (the printed 0/90 deg
-#: layers carry no in-plane shear).
+#: (``examples/fe_lateral_structure.py``, variant ``extension_flank3_w8``; the belt rigs'
+#: k_by and k_bgamma, :mod:`fe_backend.tire.calibrate` "Status, session 7") measured to move
+#: the lateral and longitudinal shares. Card 2 (under tread: printed shear modulus 0.47 MPa,
+#: density 596 kg/m^3 against the text's 1224: a suspect card) given the tread compound's
+#: modulus, on an 8 mm tread base (15 mm assumed); the tread compound x0.6 (G 3.8 MPa, still
+#: above a typical lug compound's 1.5-2.3 MPa) to give back vertical stiffness; the flank's
+#: carcass stack x3 (ply turn-ups, chafers, fillers; the crown's carcass unchanged), the bead
+#: region tied to the rim up to 50 mm (25 mm assumed) and an 8.00 in rim (7.00 in assumed):
+#: the sidewall share; the carcass cords as a balanced bias-ply pair at 35 deg (the printed
+#: 0/90 deg layers carry no in-plane shear).
 TIRE_EXTENSION = {"carcass_crown_angle_deg": 35.0, "under_tread_modulus_scale": 13.0,
-                  "tread_base_m": 0.008, "rim_flange_height_m": 0.050,
-                  "tread_rubber_modulus_scale": 0.6}
+                  "tread_base_m": 0.008, "tread_rubber_modulus_scale": 0.6,
+                  "flank_carcass_thickness_scale": 3.0, "rim_flange_height_m": 0.050,
+                  "rim_width_m": 0.2032}
 
 
 def _extension_text(adjustments) -> str:
