@@ -172,6 +172,38 @@ VARIANTS = {
                   "shape_exponent": 2.5},
         adjustments={"under_tread_modulus_scale": 13.0, "tread_rubber_modulus_scale": 0.6,
                      "flank_carcass_thickness_scale": 3.0}),
+    "extension_flank3_w8_parent033": Variant(
+        "NOT one change: extension_flank3_w8 with the card-6 parent sheet x1/3 (printed "
+        "800 MPa, as stiff as the cords): a softer crown band for the vertical, the flank's "
+        "thicker stack keeping the lateral?",
+        "printed card 6 (parent sheet E 800 MPa); the change is ours",
+        geometry={"rim_flange_height_m": 0.050, "tread_base_m": 0.008, "rim_width_m": 0.2032},
+        adjustments={"under_tread_modulus_scale": 13.0, "tread_rubber_modulus_scale": 0.6,
+                     "flank_carcass_thickness_scale": 3.0,
+                     "carcass_parent_modulus_scale": 1 / 3}),
+    "extension_flank3_w8_crown45": Variant(
+        "NOT one change: extension_flank3_w8 with the carcass cords at a 45 deg crown angle "
+        "(35 deg shipped)",
+        "ours: the study prints 0/90 deg layers",
+        geometry={"rim_flange_height_m": 0.050, "tread_base_m": 0.008, "rim_width_m": 0.2032},
+        adjustments={"under_tread_modulus_scale": 13.0, "tread_rubber_modulus_scale": 0.6,
+                     "flank_carcass_thickness_scale": 3.0, "carcass_crown_angle_deg": 45.0}),
+    "extension_flank3_w8_crown45_parent060_tread066": Variant(
+        "NOT one change: extension_flank3_w8_crown45 with the card-6 parent sheet x0.6 and "
+        "the tread compound x0.66",
+        "ours (see the single variants)",
+        geometry={"rim_flange_height_m": 0.050, "tread_base_m": 0.008, "rim_width_m": 0.2032},
+        adjustments={"under_tread_modulus_scale": 13.0, "tread_rubber_modulus_scale": 0.66,
+                     "flank_carcass_thickness_scale": 3.0, "carcass_crown_angle_deg": 45.0,
+                     "carcass_parent_modulus_scale": 0.6}),
+    "extension_flank3_w8_crown45_parent050_tread069": Variant(
+        "NOT one change: extension_flank3_w8_crown45 with the card-6 parent sheet x0.5 and "
+        "the tread compound x0.69",
+        "ours (see the single variants)",
+        geometry={"rim_flange_height_m": 0.050, "tread_base_m": 0.008, "rim_width_m": 0.2032},
+        adjustments={"under_tread_modulus_scale": 13.0, "tread_rubber_modulus_scale": 0.69,
+                     "flank_carcass_thickness_scale": 3.0, "carcass_crown_angle_deg": 45.0,
+                     "carcass_parent_modulus_scale": 0.5}),
     "rim_w8": Variant(
         "8.00 in rim (7.00 in shipped): beads 25 mm further apart",
         "ours: the study gives no rim width",

@@ -180,11 +180,28 @@ fillers that a bias-ply flank carries and the crown does not), and the rim width
 to the calibration (:data:`fe_backend.tire.model.DIMENSION_PARAMETERS`). Measured with the
 structural extension (under tread x13 on an 8 mm base, 50 mm tie, tread x0.6): flank x2
 279.3 / 273.1 (493, 616) / 294.5; flank x3 with the 8.00 in rim 295.7 / 302.4 (617, 594) /
-288.0; the same with the under tread x6 268.3 / 264.9 (523, 539) / 241.9. The calibration
-from there (``rigidring fe calibrate --parameters tread_base_m,flank_carcass_thickness_scale,
-tread_rubber_modulus_scale --fixed under_tread_modulus_scale=13 --fixed
-rim_flange_height_m=0.05 --fixed rim_width_m=0.2032``) is recorded in the shipped set's file
-when it met the targets (``hlfs_calibrated.json``: parameters, card changes, evaluations).
+288.0; the same with the under tread x6 268.3 / 264.9 (523, 539) / 241.9. A Levenberg-Marquardt
+run from there (``--parameters tread_base_m,flank_carcass_thickness_scale,
+tread_rubber_modulus_scale``, under tread x13, 50 mm tie and the 8.00 in rim fixed; 14
+evaluations) found no better point: its Jacobian (d ln k / du; base, flank, tread) k_tot
+0.178, 0.142, 0.264; k_l 0.106, 0.197, 0.397; k_cx 0.101, 0.025, 0.749 asks for a 3 mm
+base, and at 6 mm k_l already falls 18 % (nonlinear). Levers on the vertical measured on
+flank3_w8: sidewall rubber x0.5 295.1 / 299.1 / 288.1 (none); section shape exponent 2.5
+276.3 / 263.5 / 195.9 (k_cx falls); under tread x6 268.3 / 264.9 / 241.9; card-6 parent
+sheet x1/3 (printed 800 MPa) 253.5 / 258.0 / 269.0 (k_tot and k_l alike); crown angle 45
+deg (the study's text: bias-ply crown angles "roughly around 50 degrees") 281.9 / 302.2 /
+281.8: the vertical alone, -4.7 %. With the crown at 45 deg the parent sheet and the tread
+compound trade the vertical against the longitudinal (linear estimate from the measured
+sensitivities): parent x0.6, tread x0.66 263.5 / 289.5 / 293.9; parent x0.5, tread x0.69
+262.3 / 294.4 / 298.6 (+4.9 / -3.5 / -1.1 %, all three within 5 %). That point is the
+shipped calibrated set (``hlfs_calibrated.json``), written by ``rigidring fe calibrate
+--parameters carcass_parent_modulus_scale,tread_rubber_modulus_scale,
+flank_carcass_thickness_scale --start carcass_parent_modulus_scale=0.5 --start
+tread_rubber_modulus_scale=0.69 --start flank_carcass_thickness_scale=3.0 --fixed
+carcass_crown_angle_deg=45 --fixed under_tread_modulus_scale=13 --fixed tread_base_m=0.008
+--fixed rim_flange_height_m=0.05 --fixed rim_width_m=0.2032 --write`` (converged at its
+start: the search that found the start is the sequence above). The calibrated tire weighs
+28.1 kg (printed 37.2 kg; the printed cards' tire 25.3 kg).
 
 References
 ----------

@@ -431,3 +431,4 @@ def test_unprinted_dimensions_are_calibration_parameters_that_build_the_named_ge
     with pytest.raises(ValueError, match="tread_base_m"):
         cal.calibrate(("tread_rubber_modulus_scale",), fixed={"tread_bas_m": 0.01},
                       evaluate_fn=fn, symbols=("k_tot",))
+

@@ -41,24 +41,18 @@ def test_sidewall_share_of_the_lateral_stiffness_rises_with_pressure_the_tread_s
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, raises=AssertionError,
-                   reason="issue #4: no calibrated set meets the three at once; coarse, "
-                   "selective lugs, crown 35 deg, k_tot by Eq. 6-1: printed cards k_tot 254.9 "
-                   "(+2 %), k_l 160.5 (-47 %), k_cx 209.9 N/mm (-30 %); under tread as the "
-                   "tread card, 50 mm flange tie, tread x0.6 (examples/fe_lateral_structure.py):"
-                   " 314.0 (+26 %) / 320.4 (+5 %) / 298.9 (-1 %): the vertical is left, and "
-                   "the tread modulus that lowers it costs k_cx twice as much (session 5)")
 def test_calibrated_coarse_tire_meets_the_three_measured_stiffnesses_within_10_percent():
     """Issue #4 acceptance: the coarse HLFS tire with the shipped calibrated material set
     (``fe_backend/tire/data/hlfs_calibrated.json``, written by ``rigidring fe calibrate
     --write``), run by the measured-condition rigs of the calibration and the validation
     runner (one :class:`~fe_backend.tire.calibrate.RigSettings`: selectively integrated lugs,
-    10 us mass scaling), gives k_tot (103 kPa ramp, Eq. 6-1: 6 kN over the deflection at it), k_l
+    4 us mass scaling, relaxed tangential holds), gives k_tot (103 kPa ramp, Eq. 6-1: 6 kN over the deflection at it), k_l
     (193 kPa, 5895 N, 400 N, displacement control) and k_cx (193 kPa, 5898 N, 1500 N) each
     within 10 % of the measured 250, 305 and 302 N/mm (hlfs_tire_validation_measured.csv),
-    all at once; every rig reaches its load and the energy balance closes within 2 %. The
-    shipped set's own record of what it achieved must agree with this run (within 2 %: the
-    same settings, so the same numbers up to solver round-off)."""
+    all at once (measured when the set was written, 14 Dec 2026: 262.3 / 294.4 / 298.6 N/mm,
+    +4.9 / -3.5 / -1.1 %); every rig reaches its load and the energy balance closes within
+    2 %. The shipped set's own record of what it achieved must agree with this run (within
+    2 %: the same settings, so the same numbers up to solver round-off)."""
     from fe_backend.tire import calibrate as cal
     from fe_backend.tire.model import CALIBRATED_PATH, calibrated_set
 
@@ -80,18 +74,16 @@ def test_calibrated_coarse_tire_meets_the_three_measured_stiffnesses_within_10_p
 def test_a_stiff_under_tread_raises_both_lateral_shares():
     """Displacement-controlled lateral test at the measured condition (193 kPa, 5895 N,
     400 N; the calibration's :class:`~fe_backend.tire.calibrate.RigSettings`: coarse, selective
-    lugs, 10 us mass scaling, crown 35 deg) on the shipped tire and on the same tire with the
+    lugs, 4 us mass scaling, relaxed hold, crown 35 deg) on the shipped tire and on the same tire with the
     under-tread card (printed shear modulus 0.47 MPa) as stiff as the tread card (x13.2).
 
     Physics: the lugs stand on the 15 mm under tread; on the soft card they rock on it, so
     a base as stiff as the lugs must raise the tread share (carcass under the contact
-    relative to the contact surface) markedly (measured 348 -> 665 N/mm: asserted > 1.5x).
-    The under tread is also part of the crown band (with the carcass and plies, which are
-    membranes without bending stiffness): stiffer, the band spreads the lateral load over a
-    longer arc of the sidewall, so the sidewall share (rim relative to the carcass under the
-    contact) rises too (303 -> 495: asserted > 1.3x), unlike any card of the sidewall itself
-    (rubber x2 changed nothing, session 3). No contact node slides; the energy balance closes
-    within 2 %."""
+    relative to the contact surface) markedly (measured 357 -> 666 N/mm: asserted > 1.5x).
+    The sidewall share (rim relative to the carcass under the contact) is the flank's: the
+    stiff base leaves it within 15 % (measured with the relaxed hold at 4 us: 301 -> 286
+    N/mm; the "x1.6" of session 5, 303 -> 495, was the ringing hold of 10 us mass scaling).
+    No contact node slides; the energy balance closes within 2 %."""
     from fe_backend.tire import calibrate as cal
 
     st = cal.RigSettings()
@@ -103,4 +95,4 @@ def test_a_stiff_under_tread_raises_both_lateral_shares():
         assert split["energy_balance_error_1"] < 0.02
         assert split["sliding_fraction_1"] < 0.05
     assert stiff["k_tread_N_per_m"] > 1.5 * soft["k_tread_N_per_m"]
-    assert stiff["k_sidewall_N_per_m"] > 1.3 * soft["k_sidewall_N_per_m"]
+    assert stiff["k_sidewall_N_per_m"] == pytest.approx(soft["k_sidewall_N_per_m"], rel=0.15)
