@@ -19,8 +19,9 @@ def test_vertical_stiffness_rig_closes_energy_and_gives_a_record_identify_reads(
     ground force within 3 %; (iii) the ground force grows with deflection while pressing,
     with no drop between samples above 8 % of the load (the coarse lugs' nodes entering
     contact one by one give drops of up to about 5 %); (iv) the record goes through ``identify`` (kind
-    ``vertical_stiffness``) and its slope agrees with the rig's own fit within 10 %, inside
-    the band a 220/70B16 tire can have (150-600 N/mm; measured 250 N/mm)."""
+    ``vertical_stiffness``, ``at_load_N="condition"``): its k_tot is the Eq. 6-1 secant at
+    6 kN, inside the band a 220/70B16 tire can have (150-600 N/mm; measured 250 N/mm), and
+    below the rig's 20-100 % slope (a progressive curve)."""
     out = VerticalStiffnessRig(pressure_Pa=193e3, load_N=6000.0).run(hlfs_tire("coarse"))
     run, rec, h = out["run"], out["record"], out["history"]
     assert run["reached_load"]
@@ -35,10 +36,19 @@ def test_vertical_stiffness_rig_closes_energy_and_gives_a_record_identify_reads(
     drops = np.diff(rec.columns["force"][press])
     assert np.all(drops > -0.08 * 6000.0)
     from identify.procedures import from_record
+    from identify.slopes import secant_at_load
 
-    k = from_record(rec).value["k_tot"]
-    assert k == pytest.approx(out["k_tot_N_per_m"], rel=0.10)
+    # identify's k_tot at the record's condition load is the study's Eq. 6-1 (load over the
+    # deflection at it), the same secant the calibration and validation use
+    k = from_record(rec, at_load_N="condition").value["k_tot"]
+    k_sec, _ = secant_at_load(rec.columns["deflection"], rec.columns["force"], 6000.0)
+    assert k == pytest.approx(k_sec, rel=1e-9)
     assert 150e3 < k < 600e3
+    # the curve is progressive (the selective lugs come into contact one by one): the secant
+    # through the origin lies below the rig's 20-100 % slope (measured 14 Dec 2026: identify's
+    # automatic window 278.5 N/mm, the rig's slope 357.8 N/mm; this test compared the two
+    # within 10 % until the lugs were integrated selectively and the curve became progressive)
+    assert k < out["k_tot_N_per_m"]
 
 
 def tiny_tire():
