@@ -52,6 +52,21 @@ class Variant:
     integration: str | None = None
 
 
+def _extension() -> tuple[dict, dict]:
+    from fe_backend.tire.model import split_adjustments
+    from fe_backend.validation import TIRE_EXTENSION
+
+    # the crown angle comes from DEFAULT_FIXED (35 deg) unless a variant names another
+    return split_adjustments({k: v for k, v in TIRE_EXTENSION.items()
+                              if k != "carcass_crown_angle_deg"})
+
+
+#: the validation's structural extension (:data:`fe_backend.validation.TIRE_EXTENSION`: under
+#: tread x13 on an 8 mm base, tread x0.6, flank carcass x3, 50 mm tie, 8.00 in rim), split
+#: into card adjustments and TireGeometry fields: variant ``extension_flank3_w8`` and the
+#: base of the probes that name it
+_EXT_CARDS, _EXT_GEOMETRY = _extension()
+
 VARIANTS = {
     "baseline": Variant(
         "the shipped model: printed cards, crown 35 deg, W7 rim, 25 mm flange tie, 8 mm "
@@ -138,72 +153,60 @@ VARIANTS = {
         "base, 50 mm tie, tread x0.6) with the flank's carcass stack twice as thick (ply "
         "turn-ups, chafers: the crown's carcass unchanged)",
         "ours (see the single variants)",
-        geometry={"rim_flange_height_m": 0.050, "tread_base_m": 0.008},
-        adjustments={"under_tread_modulus_scale": 13.0, "tread_rubber_modulus_scale": 0.6,
-                     "flank_carcass_thickness_scale": 2.0}),
+        geometry={k: v for k, v in _EXT_GEOMETRY.items() if k != "rim_width_m"},
+        adjustments={**_EXT_CARDS, "flank_carcass_thickness_scale": 2.0}),
     "extension_flank3_w8": Variant(
         "NOT one change: the structural extension with the flank's carcass stack x3 and the "
         "8.00 in rim",
         "ours (see the single variants)",
-        geometry={"rim_flange_height_m": 0.050, "tread_base_m": 0.008, "rim_width_m": 0.2032},
-        adjustments={"under_tread_modulus_scale": 13.0, "tread_rubber_modulus_scale": 0.6,
-                     "flank_carcass_thickness_scale": 3.0}),
+        geometry=_EXT_GEOMETRY,
+        adjustments=_EXT_CARDS),
     "extension_flank3_w8_ut6": Variant(
         "NOT one change: extension_flank3_w8 with the under tread x6 instead of x13",
         "ours (see the single variants)",
-        geometry={"rim_flange_height_m": 0.050, "tread_base_m": 0.008, "rim_width_m": 0.2032},
-        adjustments={"under_tread_modulus_scale": 6.0, "tread_rubber_modulus_scale": 0.6,
-                     "flank_carcass_thickness_scale": 3.0}),
+        geometry=_EXT_GEOMETRY,
+        adjustments={**_EXT_CARDS, "under_tread_modulus_scale": 6.0}),
     "extension_flank3_w8_sw05": Variant(
         "NOT one change: extension_flank3_w8 with the sidewall rubber (cards 4, 5) x0.5: a "
         "lever on the structural share of the vertical stiffness, which matters more at the "
         "vertical test's 103 kPa than at the lateral test's 193 kPa?",
         "ours (see the single variants)",
-        geometry={"rim_flange_height_m": 0.050, "tread_base_m": 0.008, "rim_width_m": 0.2032},
-        adjustments={"under_tread_modulus_scale": 13.0, "tread_rubber_modulus_scale": 0.6,
-                     "flank_carcass_thickness_scale": 3.0,
-                     "sidewall_rubber_modulus_scale": 0.5}),
+        geometry=_EXT_GEOMETRY,
+        adjustments={**_EXT_CARDS, "sidewall_rubber_modulus_scale": 0.5}),
     "extension_flank3_w8_shape25": Variant(
         "NOT one change: extension_flank3_w8 with a rounder section (super-ellipse exponent "
         "2.5 instead of 3.5): the crown's transverse curvature sets how fast the contact "
         "patch, and with it the pressure's share of k_tot, grows with deflection",
         "ours: the study prints no section shape",
-        geometry={"rim_flange_height_m": 0.050, "tread_base_m": 0.008, "rim_width_m": 0.2032,
-                  "shape_exponent": 2.5},
-        adjustments={"under_tread_modulus_scale": 13.0, "tread_rubber_modulus_scale": 0.6,
-                     "flank_carcass_thickness_scale": 3.0}),
+        geometry={**_EXT_GEOMETRY, "shape_exponent": 2.5},
+        adjustments=_EXT_CARDS),
     "extension_flank3_w8_parent033": Variant(
         "NOT one change: extension_flank3_w8 with the card-6 parent sheet x1/3 (printed "
         "800 MPa, as stiff as the cords): a softer crown band for the vertical, the flank's "
         "thicker stack keeping the lateral?",
         "printed card 6 (parent sheet E 800 MPa); the change is ours",
-        geometry={"rim_flange_height_m": 0.050, "tread_base_m": 0.008, "rim_width_m": 0.2032},
-        adjustments={"under_tread_modulus_scale": 13.0, "tread_rubber_modulus_scale": 0.6,
-                     "flank_carcass_thickness_scale": 3.0,
-                     "carcass_parent_modulus_scale": 1 / 3}),
+        geometry=_EXT_GEOMETRY,
+        adjustments={**_EXT_CARDS, "carcass_parent_modulus_scale": 1 / 3}),
     "extension_flank3_w8_crown45": Variant(
         "NOT one change: extension_flank3_w8 with the carcass cords at a 45 deg crown angle "
         "(35 deg shipped)",
         "ours: the study prints 0/90 deg layers",
-        geometry={"rim_flange_height_m": 0.050, "tread_base_m": 0.008, "rim_width_m": 0.2032},
-        adjustments={"under_tread_modulus_scale": 13.0, "tread_rubber_modulus_scale": 0.6,
-                     "flank_carcass_thickness_scale": 3.0, "carcass_crown_angle_deg": 45.0}),
+        geometry=_EXT_GEOMETRY,
+        adjustments={**_EXT_CARDS, "carcass_crown_angle_deg": 45.0}),
     "extension_flank3_w8_crown45_parent060_tread066": Variant(
         "NOT one change: extension_flank3_w8_crown45 with the card-6 parent sheet x0.6 and "
         "the tread compound x0.66",
         "ours (see the single variants)",
-        geometry={"rim_flange_height_m": 0.050, "tread_base_m": 0.008, "rim_width_m": 0.2032},
-        adjustments={"under_tread_modulus_scale": 13.0, "tread_rubber_modulus_scale": 0.66,
-                     "flank_carcass_thickness_scale": 3.0, "carcass_crown_angle_deg": 45.0,
-                     "carcass_parent_modulus_scale": 0.6}),
+        geometry=_EXT_GEOMETRY,
+        adjustments={**_EXT_CARDS, "tread_rubber_modulus_scale": 0.66,
+                     "carcass_crown_angle_deg": 45.0, "carcass_parent_modulus_scale": 0.6}),
     "extension_flank3_w8_crown45_parent050_tread069": Variant(
         "NOT one change: extension_flank3_w8_crown45 with the card-6 parent sheet x0.5 and "
         "the tread compound x0.69",
         "ours (see the single variants)",
-        geometry={"rim_flange_height_m": 0.050, "tread_base_m": 0.008, "rim_width_m": 0.2032},
-        adjustments={"under_tread_modulus_scale": 13.0, "tread_rubber_modulus_scale": 0.69,
-                     "flank_carcass_thickness_scale": 3.0, "carcass_crown_angle_deg": 45.0,
-                     "carcass_parent_modulus_scale": 0.5}),
+        geometry=_EXT_GEOMETRY,
+        adjustments={**_EXT_CARDS, "tread_rubber_modulus_scale": 0.69,
+                     "carcass_crown_angle_deg": 45.0, "carcass_parent_modulus_scale": 0.5}),
     "rim_w8": Variant(
         "8.00 in rim (7.00 in shipped): beads 25 mm further apart",
         "ours: the study gives no rim width",

@@ -432,16 +432,12 @@ def _extension_text(adjustments) -> str:
     return "; ".join(out)
 
 
-def _tire(rs, material_set, adjustments):
-    return rs.tire(adjustments, material_set=material_set)
-
-
 def _run_vertical(st, material_set, adjustments=None):
     from .tire.calibrate import vertical_result, vertical_rig
 
     tv = _targets()["k_tot"]
     rs = _rig_settings(st)
-    out = vertical_rig(tv, rs).run(_tire(rs, material_set, adjustments))
+    out = vertical_rig(tv, rs).run(rs.tire(adjustments, material_set=material_set))
     v = vertical_result(out, rs.vertical_load_N)
     run = out["run"]
     if not v["reached_load"]:
@@ -468,7 +464,7 @@ def _run_tangential(st, material_set, symbol, integration=None, adjustments=None
 
     tg = _targets()[symbol]
     rs = _rig_settings(st, integration)
-    out = tangential_rig(symbol, tg, rs).run(_tire(rs, material_set, adjustments))
+    out = tangential_rig(symbol, tg, rs).run(rs.tire(adjustments, material_set=material_set))
     run, h = out["run"], out["history"]
     info = {"pressure_Pa": tg.pressure_Pa, "load_N": tg.load_N, "force_N": tg.force_N,
             "integration": _rule_name(rs.integration),
@@ -675,21 +671,25 @@ def _compute(case, variant, st, cache_dir):
     if case in _TIRE_CASES:
         if variant == "selective_lugs":
             return _run_tangential(st, "printed", _TIRE_CASES[case], integration="lugs")
-        mset = "calibrated" if variant == "extended" else "printed"
-        adj = TIRE_EXTENSION if variant == "structural" else None
+        # (material set, further adjustments, what the extended model is: its adjustments
+        # on the printed cards go into the details for the cause)
+        if variant == "extended":
+            from .tire.model import calibrated_set
+
+            mset, adj = "calibrated", None
+            model = ("calibrated set (hlfs_calibrated.json)", calibrated_set()["parameters"])
+        elif variant == "structural":
+            mset, adj = "printed", TIRE_EXTENSION
+            model = ("structural extension (TIRE_EXTENSION)", TIRE_EXTENSION)
+        else:
+            mset, adj, model = "printed", None, None
         if _TIRE_CASES[case] == "k_tot":
             res = _run_vertical(st, mset, adj)
         else:
             res = _run_tangential(st, mset, _TIRE_CASES[case], adjustments=adj)
-        if variant == "extended":  # the calibrated set's adjustments, for the cause
-            from .tire.model import calibrated_set
-
-            adj = calibrated_set()["parameters"]
-        if adj is not None:
-            res.setdefault("details", {})["adjustments"] = dict(adj)
-            res["details"]["model"] = ("calibrated set (hlfs_calibrated.json)"
-                                       if variant == "extended" else
-                                       "structural extension (TIRE_EXTENSION)")
+        if model is not None:
+            res.setdefault("details", {}).update({"model": model[0],
+                                                  "adjustments": dict(model[1])})
         return res
     if case == "clayey_loam_sinkage_80kPa":
         return _run_sinkage(st, variant)
