@@ -345,11 +345,13 @@ def janosi_fit(j_m, tau_Pa, *, tau_max_Pa: float | None = None) -> JanosiResult:
         raise IdentificationError(f"Janosi fit did not converge: {sol.message}")
     th = sol.x
     J = jac(th)
-    cov, _ = _cov(J, model(th) - tau, th.size)
-    var = np.diag(cov)
     jtj = J.T @ J
     d = np.sqrt(np.diag(jtj))
-    well_posed = np.all(d > 0) and np.linalg.cond(jtj / np.outer(d, d)) < 1e10
+    well_posed = bool(np.all(d > 0) and np.linalg.cond(jtj / np.outer(d, d)) < 1e10)
+    var = np.full(th.size, np.nan)
+    if well_posed:  # an exactly singular J^T J makes inv raise (numpy >= 2.3), not return inf
+        cov, _ = _cov(J, model(th) - tau, th.size)
+        var = np.diag(cov)
     if not (well_posed and np.all(np.isfinite(th)) and np.all(np.isfinite(var))
             and np.all(var >= 0)):
         # e.g. a curve still rising at the end of the travel: tau_max and K grow together
