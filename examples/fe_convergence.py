@@ -15,8 +15,9 @@ defaults 193 kPa, 6000 N, ``coarse standard`` (``standard`` takes several minute
 ``coarse`` a few; ``fine`` far longer).
 
 With ``--kcx`` as the first argument it runs the longitudinal tread-stiffness test instead
-(``LongitudinalStiffnessRig``: 193 kPa, 5898 N, 1500 N, rim locked; 10 us mass scaling, no
-release) through :func:`fe_backend.rigs.longitudinal.tangential_compliance_split` and prints,
+(``LongitudinalStiffnessRig`` as the calibration runs it: 193 kPa, 5898 N, 1500 N, rim
+locked, 4 us mass scaling, dynamic relaxation, no release) through
+:func:`fe_backend.rigs.longitudinal.tangential_compliance_split` and prints,
 per preset, ``k_cx`` and its series shares (sidewall, tread, contact), the held vertical
 force and the contact (nodes, lug nodes, lug blocks, sliding fraction)::
 
@@ -91,18 +92,24 @@ def main(pressure_kPa: float = 193.0, load_N: float = 6000.0,
             "by_mesh": {r["preset"]: r for r in results}, "trend": trend(results)}
 
 
-def run_kcx(preset: str, target_dt_s: float | None = 1e-5, **rig) -> dict:
+def run_kcx(preset: str, material_set: str = "printed", **settings) -> dict:
     """Longitudinal tread stiffness on one mesh preset with its compliance split (N/m, m,
-    N; see :func:`fe_backend.rigs.longitudinal.tangential_compliance_split`)."""
-    from fe_backend.rigs.longitudinal import LongitudinalStiffnessRig, tangential_compliance_split
-    from fe_backend.tire.model import hlfs_tire
+    N; see :func:`fe_backend.rigs.longitudinal.tangential_compliance_split`), with the
+    calibration's rig (:func:`fe_backend.tire.calibrate.tangential_rig`: 193 kPa, 5898 N,
+    1500 N, rim locked, displacement control, dynamic relaxation; ``RigSettings`` fields
+    override its defaults)."""
+    from dataclasses import replace
 
-    tire = hlfs_tire(preset)
-    kw = dict(target_dt_s=target_dt_s, release_s=0.0, hold_s=0.015, threads=None)
-    kw.update(rig)
+    from fe_backend.rigs.longitudinal import tangential_compliance_split
+    from fe_backend.tire.calibrate import RigSettings, measured_targets, tangential_rig
+
+    st = replace(RigSettings(), mesh=preset, **settings)
+    tire = st.tire(None, material_set)
     t0 = time.perf_counter()
-    out = tangential_compliance_split(LongitudinalStiffnessRig(**kw), tire)
-    out.update(preset=preset, hexahedra=int(len(tire.mesh.hex_conn)),
+    out = tangential_compliance_split(tangential_rig("k_cx", measured_targets()["k_cx"], st),
+                                      tire)
+    out.update(preset=preset, material_set=material_set,
+               hexahedra=int(len(tire.mesh.hex_conn)),
                lug_area_meshed_m2=tire.mesh.info["lug_area_meshed_m2"],
                total_wall_s=time.perf_counter() - t0)
     return out

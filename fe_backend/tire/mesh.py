@@ -14,10 +14,17 @@ sidewall rubber, with its crown at ``outer_diameter/2 - lug_depth - tread_base``
 line carries the membrane triangles (cords; parts 6 sidewall carcass and 7 crown plies) and the
 inflation pressure; the rubber (hexahedra) lies outside it, layered along the line's outward
 normal with the tread-base thickness in the crown and the sidewall-rubber thickness on the
-flanks. Lugs are hexahedra extruded along the normal from the cells of the tread surface whose
-centres fall inside each lug's footprint (a bar of the given length and width at the given
-angle to the lateral axis), so lugs share nodes with the tread base (conforming). Two rows of
-``lug_count / 2`` lugs, offset by half a pitch, start near the centre line and run outwards.
+flanks. Lugs are hexahedra extruded along the normal from cells of the tread surface, so lugs
+share nodes with the tread base (conforming). Two rows of ``lug_count / 2`` lugs, offset by
+half a pitch, start near the centre line and run outwards (a chevron), each a bar of the given
+length and width at the given angle to the lateral axis. On the presets the lugs are meshed on
+their outline (``MeshResolution.lug_mesh``): section stations sit on every feature line (lug
+start and end, tread and shoulder edges, rim flange top) and the grid is sheared along the lug
+angle in the lug band, so each lug is a block of whole cells and every preset has the same
+lugs and parts. The older uniform grid (lugs of the cells whose centres fall inside a lug)
+made the lugs and the part boundaries move with the resolution: coarse lugs 12.5 % larger in
+area than standard's and the under-tread band 22 % wider, and the coarse tire 18 % stiffer
+vertically than ``standard`` (selectively integrated lugs, printed cards, 193 kPa, 6 kN).
 
 Part ids are the material ids of the reference study (Table 3-1..3-4): 1 tread (lugs),
 2 under tread, 3 shoulder, 4 and 5 sidewall rubber (upper, lower), 6 sidewall carcass,
@@ -34,7 +41,10 @@ import numpy as np
 from .._kernels import fe_hex
 
 __all__ = ["TireGeometry", "MeshResolution", "PRESETS", "TireMesh", "build_tire_mesh",
-           "PART_NAMES"]
+           "PART_NAMES", "LUG_MESHES"]
+
+#: ``MeshResolution.lug_mesh`` choices: how the lugs and part boundaries are meshed.
+LUG_MESHES = ("auto", "outline", "cell_centres")
 
 PART_NAMES = {1: "tread", 2: "under tread", 3: "shoulder", 4: "sidewall upper",
               5: "sidewall lower", 6: "sidewall carcass", 7: "plies", 8: "bead", 9: "rim"}
@@ -138,30 +148,46 @@ class TireGeometry:
 @dataclass(frozen=True)
 class MeshResolution:
     """Divisions: ``n_theta`` around, ``n_section`` along the carcass line (bead to bead),
-    ``n_rubber`` hexahedron layers through the rubber, ``n_lug`` through the lug depth."""
+    ``n_rubber`` hexahedron layers through the rubber, ``n_lug`` through the lug depth.
+
+    ``lug_mesh`` (see :data:`LUG_MESHES`): ``"outline"`` meshes every lug on its outline and
+    puts section stations on the part boundaries, so every resolution has the same lugs and
+    parts (needs ``n_theta`` a multiple of ``lug_count``, at least twice it, and enough
+    ``n_section`` for the feature lines); ``"cell_centres"`` keeps a uniform grid and makes
+    lugs of the cells whose centres fall inside each lug (staircase lugs and part boundaries
+    that move with the resolution); ``"auto"`` (default) is ``"outline"`` for a lugged tire
+    whose divisions allow it, else ``"cell_centres"`` (the mesh's ``info["lug_mesh"]`` says
+    which; a tire without lugs keeps the uniform grid unless ``"outline"`` is asked for)."""
 
     n_theta: int
     n_section: int
     n_rubber: int = 1
     n_lug: int = 1
+    lug_mesh: str = "auto"
 
     def __post_init__(self) -> None:
         if self.n_theta < 8 or self.n_section < 6 or self.n_rubber < 1 or self.n_lug < 1:
             raise ValueError(f"MeshResolution too coarse: {self} (need n_theta >= 8, "
                              "n_section >= 6, n_rubber >= 1, n_lug >= 1)")
+        if self.lug_mesh not in LUG_MESHES:
+            raise ValueError(f"MeshResolution.lug_mesh must be one of {LUG_MESHES}, got "
+                             f"{self.lug_mesh!r}")
 
 
 # Every preset has at least two hexahedron layers through the rubber and the lugs: with one
 # layer, the one-point (hourglass-controlled) hexahedra carry the bending of the tread band and
 # the sidewall only through their hourglass stiffness, and the coarse tire came out 17-26 %
-# stiffer vertically than ``standard`` (k_tot 337 against 268 N/mm at 193 kPa, 6 kN). With two
-# layers, ``coarse`` against ``standard`` at 193 kPa, 6 kN: slope over 20-100 % of the load
-# 273.9 against 271.3 N/mm (+1.0 %), secant 241.6 against 233.6 N/mm (+3.4 %); identify's
-# k_tot 267.8 against 243.5 N/mm (+10.0 %, it picks a different linear window on each curve)
-# (examples/fe_convergence.py; the slow test tests/fe_backend/tire/test_fe_convergence.py). The thinner layers halve the stable step
-# (6.3 -> 3.4 us element limit), so ``coarse`` costs about 3.5 times the one-layer mesh.
+# stiffer vertically than ``standard`` (k_tot 337 against 268 N/mm at 193 kPa, 6 kN). The
+# thinner layers halve the stable step (6.3 -> 3.4 us element limit).
+# ``coarse`` has 26 section divisions: with the lugs on their outline (printed cards,
+# selectively integrated lugs, 193 kPa, 6 kN; slope over 20-100 % of the load / Eq. 6-1 secant,
+# N/mm) 84 x 20 gave 375.0 / 305.1, 84 x 26 336.9 / 287.4, 84 x 32 337.6 / 280.0, 84 x 48
+# 335.3 / 278.8, 168 x 20 354.2 / 298.6, 168 x 32 (``standard``) 327.7 / 278.9: the section
+# divisions, not the circumferential ones, carried the error, and from 26 on the slope is
+# converged within 1 % (examples/fe_convergence.py; the slow test
+# tests/fe_backend/tire/test_fe_convergence.py).
 PRESETS = {
-    "coarse": MeshResolution(n_theta=84, n_section=20, n_rubber=2, n_lug=2),
+    "coarse": MeshResolution(n_theta=84, n_section=26, n_rubber=2, n_lug=2),
     "standard": MeshResolution(n_theta=168, n_section=32, n_rubber=2, n_lug=2),
     "fine": MeshResolution(n_theta=336, n_section=56, n_rubber=3, n_lug=3),
 }
@@ -208,9 +234,9 @@ class TireMesh:
                 **self.info}
 
 
-def _carcass_line(g: TireGeometry, n: int):
-    """Points (y, r) of the carcass line at ``n + 1`` stations equally spaced in arc length,
-    and their outward unit normals."""
+def _dense_carcass_line(g: TireGeometry):
+    """The carcass line finely sampled from the right bead over the crown to the left bead:
+    arc length (m), y, r (m)."""
     e = g.shape_exponent
     a = g.section_width_m / 2 - g.sidewall_rubber_m
     r_crown = g.outer_diameter_m / 2 - g.lug_depth_m - g.tread_base_m
@@ -227,7 +253,15 @@ def _carcass_line(g: TireGeometry, n: int):
     r = rc + b * np.sign(s) * np.abs(s) ** (2 / e)
     ds = np.hypot(np.diff(y), np.diff(r))
     arc = np.concatenate([[0.0], np.cumsum(ds)])
-    st = np.linspace(0.0, arc[-1], n + 1)
+    return arc, y, r
+
+
+def _carcass_line(g: TireGeometry, n: int, stations_m: np.ndarray | None = None):
+    """Points (y, r) of the carcass line at ``n + 1`` stations (equally spaced in arc length,
+    or at the arc lengths ``stations_m``), their outward unit normals and unit tangents, and
+    the stations' arc lengths."""
+    arc, y, r = _dense_carcass_line(g)
+    st = np.linspace(0.0, arc[-1], n + 1) if stations_m is None else stations_m
     ys, rs = np.interp(st, arc, y), np.interp(st, arc, r)
     ty, tr = np.gradient(ys, st), np.gradient(rs, st)
     tn = np.hypot(ty, tr)
@@ -235,6 +269,116 @@ def _carcass_line(g: TireGeometry, n: int):
     # the line runs counter-clockwise (right bead -> crown -> left bead): outward = (tr, -ty)
     ny, nr = tr, -ty
     return ys, rs, ny, nr, ty, tr, st
+
+
+def _feature_lines(g: TireGeometry) -> dict:
+    """Arc lengths (m, from the centre line along the carcass line, one side) of the lines the
+    mesh must follow: lug start and end, tread edge, shoulder edge, rim flange top; and the
+    half length of the line. The lug's lateral extent is measured on the developed tread
+    surface (arc length along the outer surface from the centre line), its end clipped at the
+    shoulder edge (lugs cover the crown and the shoulder)."""
+    arc, y, r = _dense_carcass_line(g)
+    ty, tr = np.gradient(y, arc), np.gradient(r, arc)
+    tn = np.hypot(ty, tr)
+    ny, nr = tr / tn, -ty / tn
+    psi = _inclination_deg(ny, nr)
+    half = 0.5 * arc[-1]
+    side = arc <= half  # the right half, bead to crown: arc from the centre is half - arc
+    d = half - arc[side][::-1]  # 0 at the centre line, rising to the bead
+    psi_d, r_d = psi[side][::-1], r[side][::-1]
+    t = _thickness(g, psi_d)
+    ys, rs_ = y[side][::-1] + ny[side][::-1] * t, r_d + nr[side][::-1] * t
+    surface = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(ys), np.diff(rs_)))])
+
+    def first_crossing(values, level):
+        k = int(np.argmax(values >= level))
+        if values[k] < level:
+            return None
+        if k == 0:
+            return 0.0
+        return float(np.interp(level, values[k - 1:k + 1], d[k - 1:k + 1]))
+
+    out = {"half_m": half, "tread_edge_m": first_crossing(psi_d, g.tread_edge_deg),
+           "shoulder_edge_m": first_crossing(psi_d, g.shoulder_edge_deg),
+           "flange_top_m": None, "lug_start_m": None, "lug_end_m": None,
+           "lug_start_surface_m": g.lug_start_m}
+    if g.rim_flange_height_m > 0:
+        above = r_d - r_d[-1] - g.rim_flange_height_m  # falls towards the bead
+        k = int(np.argmax(above <= 0))
+        if above[k] <= 0 and k > 0:
+            out["flange_top_m"] = float(np.interp(0.0, above[k - 1:k + 1][::-1],
+                                                  d[k - 1:k + 1][::-1]))
+    if g.lug_count and g.lug_depth_m > 0:
+        shoulder = out["shoulder_edge_m"] if out["shoulder_edge_m"] is not None else half
+        end_surface = g.lug_start_m + g.lug_length_m * math.cos(math.radians(g.lug_angle_deg))
+        start = float(np.interp(g.lug_start_m, surface, d))
+        end = min(float(np.interp(end_surface, surface, d)), shoulder)
+        out["lug_start_m"] = start if start > 0 else None
+        out["lug_end_m"] = end
+        out["lug_end_surface_m"] = float(np.interp(end, d, surface))
+    out["surface_of"] = lambda dd: np.interp(dd, d, surface)
+    return out
+
+
+def _allocate(lengths: np.ndarray, n: int, minimum: np.ndarray) -> np.ndarray | None:
+    """Integer cell counts for segments of the given lengths summing to ``n``, each at least
+    its ``minimum``, as near proportional to length as possible (largest remainder); None if
+    the minimums exceed ``n``."""
+    if minimum.sum() > n:
+        return None
+    ideal = lengths / lengths.sum() * n
+    counts = np.maximum(np.floor(ideal).astype(np.int64), minimum)
+    while counts.sum() > n:  # minimums pushed the total over: take from the largest surplus
+        surplus = np.where(counts > minimum, counts - ideal, -np.inf)
+        counts[int(np.argmax(surplus))] -= 1
+    while counts.sum() < n:
+        counts[int(np.argmax(ideal - counts))] += 1
+    return counts
+
+
+def _outline_stations(g: TireGeometry, ns: int, features: dict) -> np.ndarray | None:
+    """Arc lengths (m, from the right bead) of ``ns + 1`` section stations with a station on
+    every feature line of both halves, cells spread evenly within each segment; None if
+    ``ns`` is too small to give every segment a cell."""
+    half = features["half_m"]
+    marks = sorted({round(v, 12) for k in ("lug_start_m", "lug_end_m", "tread_edge_m",
+                                           "shoulder_edge_m", "flange_top_m")
+                    if (v := features.get(k)) is not None and 0 < v < half})
+    edges = np.array([0.0, *marks, half])  # half line: centre ... bead
+    lengths = np.diff(edges)
+    # the first segment is the central strip (both halves): 2 h0 - (ns % 2) cells
+    n_half = (ns + 1) // 2
+    counts = _allocate(lengths, n_half, np.ones(len(lengths), dtype=np.int64))
+    if counts is None:
+        return None
+    central = 2 * counts[0] - ns % 2
+    right = [np.linspace(edges[k + 1], edges[k], counts[k] + 1)[:-1]
+             for k in range(len(lengths) - 1, 0, -1)]  # from the bead towards the centre
+    strip = np.linspace(edges[1], -edges[1], central + 1)
+    d = np.concatenate([*right, strip, *[-x[::-1] for x in right[::-1]]])
+    return half - d
+
+
+def _outline_angles(g: TireGeometry, nt: int) -> np.ndarray | None:
+    """Circumferential node angles (rad, before the lug shear) with grid lines on the edges of
+    every lug of both rows: per pitch the right row's lug, a gap, the left row's lug, a gap;
+    and the number of cells across a lug; None if ``nt`` is not a multiple of ``lug_count``
+    of at least twice it."""
+    per_row = g.lug_count // 2
+    if nt % g.lug_count or nt < 2 * g.lug_count:
+        return None, 0
+    pitch = 2 * np.pi / per_row
+    r_out = g.outer_diameter_m / 2 - g.lug_depth_m
+    lug = g.lug_width_m / math.cos(math.radians(g.lug_angle_deg)) / r_out  # rad, along arc
+    if not 0 < lug < pitch / 2:
+        return None, 0
+    half_cells = nt // g.lug_count  # cells per half pitch
+    n_lug = int(min(max(round(half_cells * lug / (pitch / 2)), 1), half_cells - 1))
+    lug_part = np.linspace(-lug / 2, lug / 2, n_lug + 1)[:-1]
+    gap_part = np.linspace(lug / 2, pitch / 2 - lug / 2, half_cells - n_lug + 1)[:-1]
+    half_pitch = np.concatenate([lug_part, gap_part])
+    per_pitch = np.concatenate([half_pitch, half_pitch + pitch / 2])
+    return (np.arange(per_row)[:, None] * pitch + per_pitch[None, :]).ravel(), n_lug
 
 
 def _inclination_deg(ny: np.ndarray, nr: np.ndarray) -> np.ndarray:
@@ -249,6 +393,60 @@ def _thickness(g: TireGeometry, psi_deg: np.ndarray) -> np.ndarray:
     w = np.clip((psi_deg - g.tread_edge_deg) / (g.shoulder_edge_deg - g.tread_edge_deg), 0, 1)
     blend = 0.5 * (1 + np.cos(np.pi * w))
     return g.sidewall_rubber_m + (g.tread_base_m - g.sidewall_rubber_m) * blend
+
+
+def _outline_grid(g: TireGeometry, res: MeshResolution) -> dict | None:
+    """Section stations, node and cell angles and lug cells of a mesh with the lugs on their
+    outline (``res.lug_mesh`` ``"outline"``, or ``"auto"`` where the divisions allow it);
+    None for the uniform ``"cell_centres"`` grid.
+
+    The grid is sheared in the lug band: every node of section station ``j`` turns by
+    ``tan(lug angle) (s_j - lug start) / r_out`` (``s_j`` the station's developed distance
+    from the centre line on the tread surface, clipped to the lug's extent), so the lines of
+    constant circumferential index run along the lugs of both rows (the rows mirror each other:
+    a chevron). A lug is then a block of whole cells: its long edges on grid lines, its width
+    (``lug_width / cos(angle)`` along the arc at ``r_out``) and lateral extent exact, its ends
+    along the circumference instead of square to its axis (the same area)."""
+    has_lugs = bool(g.lug_count and g.lug_depth_m > 0)
+    if res.lug_mesh == "cell_centres" or (res.lug_mesh == "auto" and not has_lugs):
+        return None
+    features = _feature_lines(g)
+    stations = _outline_stations(g, res.n_section, features)
+    angles, n_lug = _outline_angles(g, res.n_theta) if has_lugs else (
+        2 * np.pi * np.arange(res.n_theta) / res.n_theta, 0)
+    if stations is None or angles is None:
+        if res.lug_mesh == "outline":
+            raise ValueError(
+                f"MeshResolution {res}: lug_mesh='outline' needs n_theta a multiple of "
+                f"lug_count ({g.lug_count}) and at least {2 * g.lug_count}, and n_section "
+                "large enough for a cell between every pair of feature lines (lug start and "
+                "end, tread and shoulder edges, rim flange top); use lug_mesh='cell_centres' "
+                "or finer divisions")
+        return None
+    nt, ns = res.n_theta, res.n_section
+    half = features["half_m"]
+    d = half - stations  # signed distance from the centre line along the carcass line (m)
+    offset = np.zeros(ns + 1)
+    lug_cells = np.zeros((nt, ns), dtype=bool)
+    if has_lugs:
+        r_out = g.outer_diameter_m / 2 - g.lug_depth_m
+        s = features["surface_of"](np.abs(d))
+        s0, s1 = g.lug_start_m, features["lug_end_surface_m"]
+        offset = math.tan(math.radians(g.lug_angle_deg)) * np.clip(s - s0, 0.0, s1 - s0) / r_out
+        start = features["lug_start_m"] or 0.0
+        dc = 0.5 * (d[:-1] + d[1:])
+        tol = 1e-9
+        right = (dc > start + tol) & (dc < features["lug_end_m"] - tol)
+        left = (dc < -start - tol) & (dc > -features["lug_end_m"] + tol)
+        half_cells = nt // g.lug_count
+        phase = np.arange(nt) % (2 * half_cells)
+        lug_cells[:, right] = (phase < n_lug)[:, None]
+        lug_cells[:, left] = ((phase >= half_cells) & (phase < half_cells + n_lug))[:, None]
+    node_theta = angles[:, None] + offset[None, :]
+    ext = np.concatenate([node_theta, node_theta[:1] + 2 * np.pi], axis=0)
+    cell_theta = 0.25 * (ext[:-1, :-1] + ext[1:, :-1] + ext[:-1, 1:] + ext[1:, 1:])
+    return {"stations_m": stations, "node_theta": node_theta, "cell_theta": cell_theta,
+            "lug_cells": lug_cells}
 
 
 def build_tire_mesh(geometry: TireGeometry | None = None,
@@ -272,10 +470,18 @@ def build_tire_mesh(geometry: TireGeometry | None = None,
         resolution = PRESETS[resolution]
     res = resolution
     nt, ns, nr = res.n_theta, res.n_section, res.n_rubber
-    ys, rs, ny, nrm, ty, tr, st = _carcass_line(g, ns)
+    outline = _outline_grid(g, res)
+    if outline is None:
+        ys, rs, ny, nrm, ty, tr, st = _carcass_line(g, ns)
+        theta = 2 * np.pi * np.arange(nt) / nt
+        node_theta = np.repeat(theta[:, None], ns + 1, axis=1)
+        cell_theta = np.repeat((theta + np.pi / nt)[:, None], ns, axis=1)
+    else:
+        ys, rs, ny, nrm, ty, tr, st = _carcass_line(g, ns, outline["stations_m"])
+        node_theta = outline["node_theta"]
+        cell_theta = outline["cell_theta"]
     psi = _inclination_deg(ny, nrm)
     thick = _thickness(g, psi)
-    theta = 2 * np.pi * np.arange(nt) / nt
 
     def place(r, y, th):
         return np.stack([r * np.sin(th), y * np.ones_like(th), -r * np.cos(th)], axis=-1)
@@ -284,7 +490,7 @@ def build_tire_mesh(geometry: TireGeometry | None = None,
     k = np.arange(nr + 1) / nr
     Ysec = ys[None, :] + ny[None, :] * thick[None, :] * k[:, None]  # (nr+1, ns+1)
     Rsec = rs[None, :] + nrm[None, :] * thick[None, :] * k[:, None]
-    TH = theta[:, None, None]
+    TH = node_theta[:, None, :]
     base = place(Rsec[None, :, :], Ysec[None, :, :], TH)  # (nt, nr+1, ns+1, 3)
     X = [base.reshape(-1, 3)]
     idx = np.arange(nt * (nr + 1) * (ns + 1)).reshape(nt, nr + 1, ns + 1)
@@ -308,7 +514,9 @@ def build_tire_mesh(geometry: TireGeometry | None = None,
     # lugs: cells (i, j) of the outer tread surface under a lug footprint
     lug_cells = np.zeros((nt, ns), dtype=bool)
     r_out = g.outer_diameter_m / 2 - g.lug_depth_m
-    if g.lug_count and g.lug_depth_m > 0:
+    if outline is not None:
+        lug_cells = outline["lug_cells"]
+    elif g.lug_count and g.lug_depth_m > 0:
         per_row = g.lug_count // 2
         pitch = 2 * np.pi / per_row
         al = math.radians(g.lug_angle_deg)
@@ -327,6 +535,7 @@ def build_tire_mesh(geometry: TireGeometry | None = None,
                 inside = ((along >= 0) & (along <= g.lug_length_m)
                           & (np.abs(across) <= g.lug_width_m / 2) & on_tread[None, :])
                 lug_cells |= inside
+    if lug_cells.any():
         nl = res.n_lug
         # lug nodes above the outer surface nodes used by lug cells
         used = np.zeros((nt, ns + 1), dtype=bool)
@@ -341,8 +550,8 @@ def build_tire_mesh(geometry: TireGeometry | None = None,
         pts = []
         top = base[:, nr, :, :]  # (nt, ns+1, 3)
         # outward direction of the tread surface: along the section normal, rotated to theta
-        nvec = place(nrm[None, :], ny[None, :], theta[:, None]) - place(
-            np.zeros_like(nrm)[None, :], np.zeros_like(ny)[None, :], theta[:, None])
+        nvec = place(nrm[None, :], ny[None, :], node_theta) - place(
+            np.zeros_like(nrm)[None, :], np.zeros_like(ny)[None, :], node_theta)
         for layer in range(1, nl + 1):
             h = g.lug_depth_m * layer / nl
             p = top[ui, uj] + h * nvec[ui, uj]
@@ -380,7 +589,7 @@ def build_tire_mesh(geometry: TireGeometry | None = None,
             for t in pair:
                 tris.append(t)
                 tparts.append(memb_part[j])
-                thm = theta[i] + np.pi / nt
+                thm = cell_theta[i, j]
                 ym_, rm_ = 0.5 * (ty[j] + ty[j + 1]), 0.5 * (tr[j] + tr[j + 1])
                 tdir.append([rm_ * math.sin(thm), ym_, -rm_ * math.cos(thm)])
     tri_conn = np.array(tris, dtype=np.int64)
@@ -394,7 +603,7 @@ def build_tire_mesh(geometry: TireGeometry | None = None,
     tri_conn[flip] = tri_conn[flip][:, [0, 2, 1]]
 
     # the bead stations, and the stations of the lower sidewall against the rim flange
-    seat = np.nonzero(rs - rs[0] <= g.rim_flange_height_m + 1e-12)[0]
+    seat = np.nonzero(rs - rs[0] <= g.rim_flange_height_m + 1e-9)[0]
     seat = seat[(seat < ns // 2) | (seat > ns - ns // 2)]
     seat = np.union1d(seat, [0, ns])
     bead_nodes = np.unique(idx[:, :, seat].ravel())
@@ -416,7 +625,8 @@ def build_tire_mesh(geometry: TireGeometry | None = None,
         lug_area = float(0.5 * np.sum(np.linalg.norm(np.cross(q[:, 2] - q[:, 0],
                                                                q[:, 3] - q[:, 1]), axis=1))
                          / res.n_lug)
-    info = {"lug_cells": int(lug_cells.sum()), "lug_area_meshed_m2": lug_area,
+    info = {"lug_mesh": "cell_centres" if outline is None else "outline",
+            "lug_cells": int(lug_cells.sum()), "lug_area_meshed_m2": lug_area,
             "overall_width_m": float(X[:, 1].max() - X[:, 1].min()),
             "overall_diameter_m": float(2 * r_all.max()),
             "lug_footprint_m2": float(g.lug_count * g.lug_length_m * g.lug_width_m),

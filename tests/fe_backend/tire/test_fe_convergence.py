@@ -20,13 +20,6 @@ def _load():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, raises=AssertionError,
-                   reason="issue #4: with the selectively integrated lugs (the default since "
-                   "session 4) the coarse tire is 18 % stiffer than standard at 193 kPa, 6 kN "
-                   "(measured 14 Dec 2026: 20-100 % slope 357.8 vs 302.0 N/mm, Eq. 6-1 secant "
-                   "292.5 vs 247.1, identify's window 278.5 vs 249.3; with one-point lugs "
-                   "273.9 vs 271.3): the lug cells picked inside each outline make two "
-                   "2-cell blocks per lug on coarse; fix: mesh the lugs on their true outline")
 def test_coarse_and_standard_vertical_stiffness_differ_by_less_than_10_percent():
     """Inflate the HLFS tire to 193 kPa and press it on rigid ground to 6 kN on the
     ``coarse`` and ``standard`` meshes (examples/fe_convergence.py).
@@ -38,7 +31,9 @@ def test_coarse_and_standard_vertical_stiffness_differ_by_less_than_10_percent()
     load / deflection at 6 kN. (identify's k_tot picks its own linear window on each curve of
     a progressive force-deflection curve, so it moves with the window as well as the mesh;
     it is held to a looser 15 %.) Both runs close their energy balance within 2 % and reach
-    the load.
+    the load. (With the lugs picked cell by cell on a uniform grid the coarse tire was 18 %
+    stiffer than standard; meshed on their outline, 84 x 26 against 168 x 32: 336.9 against
+    327.7 N/mm slope, 287.4 against 278.9 secant, 24 Dec 2026.)
     (Several minutes on 2 cores: the standard mesh has about 11 700 hexahedra at a 2.5 us
     step.)"""
     res = _load().main(193.0, 6000.0, ("coarse", "standard"))

@@ -8,7 +8,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
 from fe_backend.tire.materials import hlfs_material_cards
-from fe_backend.tire.mesh import PRESETS, TireGeometry, build_tire_mesh
+from fe_backend.tire.mesh import PRESETS, MeshResolution, TireGeometry, build_tire_mesh
 from fe_backend.tire.model import hlfs_sidewall_damping, hlfs_tire
 
 
@@ -34,7 +34,8 @@ def test_mesh_is_valid_and_has_the_tire_dimensions(coarse):
 
     hexes = HexSet(coarse.X, coarse.hex_conn, [MooneyRivlin(1e5, 1e5, 0.45, 1000.0)])
     assert hexes.vol0.min() > 0
-    assert coarse.info["overall_diameter_m"] == pytest.approx(0.840, rel=1e-9)
+    # over the lugs, which start 10 mm off the centre line on the curved crown
+    assert coarse.info["overall_diameter_m"] == pytest.approx(0.840, abs=1e-4)
     g = coarse.geometry
     rb = np.hypot(coarse.X[coarse.bead_nodes, 0], coarse.X[coarse.bead_nodes, 2])
     assert rb.min() > 0.203 - g.sidewall_rubber_m
@@ -128,8 +129,9 @@ def test_every_preset_has_two_hexahedron_layers_through_the_rubber(preset):
         return
     mesh = build_tire_mesh(TireGeometry.hlfs(), preset)
     assert int(np.sum(mesh.hex_part != 1)) == res.n_theta * res.n_section * res.n_rubber
-    # crown section at theta = 0 (x ~ 0, z < 0, |y| small): distinct radii through the base
-    near = (np.abs(mesh.X[:, 0]) < 1e-9) & (np.abs(mesh.X[:, 1]) < 0.02) & (mesh.X[:, 2] < 0)
+    # crown section near theta = 0 (the node columns either side of the contact point,
+    # |y| small): distinct radii through the base
+    near = (np.abs(mesh.X[:, 0]) < 0.02) & (np.abs(mesh.X[:, 1]) < 0.02) & (mesh.X[:, 2] < 0)
     r = np.unique(np.round(-mesh.X[near, 2], 6))
     base = r[r <= 0.420 - 0.030 + 1e-6]
     assert len(base) >= 3
@@ -151,9 +153,8 @@ def _structure_example():
 
 def test_structure_variants_change_what_they_name_and_the_mass_says_structure_is_missing():
     """The single-change variants of ``examples/fe_lateral_structure.py`` change what they
-    name: the 50 mm flange tie ties the coarse mesh's second station above the bead seat (at
-    47 mm) as well, i.e. one more ring of every rubber layer on each side (1008 -> 1512 tied
-    nodes); the under tread "as the tread" has the tread card's shear modulus (13.2 x 0.474 =
+    name: the 50 mm flange tie ties every section station up to 50 mm above the bead seat
+    and none above (the outline mesh puts a station on the flange top); the under tread "as the tread" has the tread card's shear modulus (13.2 x 0.474 =
     6.26 MPa, within 1 %); the 16 mm sidewall rubber doubles the mass of the 8 mm sidewall
     rubber (within 15 %: the carcass line moves inwards by the extra 8 mm). The shipped
     tire's mass (rubber and membranes, rim apart) is 25.3 kg, 32 % below the printed 37.2 kg:
@@ -164,9 +165,13 @@ def test_structure_variants_change_what_they_name_and_the_mass_says_structure_is
     st = RigSettings()
     base = ex.build_tire(ex.VARIANTS["baseline"], st)
     flange = ex.build_tire(ex.VARIANTS["flange_50mm"], st)
-    res = base.mesh.resolution
-    assert len(flange.mesh.bead_nodes) == len(base.mesh.bead_nodes) + 2 * res.n_theta * (
-        res.n_rubber + 1)
+    fm = flange.mesh
+    carcass = np.unique(fm.tri_conn)
+    height = np.hypot(fm.X[carcass, 0], fm.X[carcass, 2]) - fm.geometry.rim_diameter_m / 2
+    tied = np.isin(carcass, fm.bead_nodes)
+    assert np.all(tied[height <= 0.05 + 1e-6]) and not np.any(tied[height > 0.05 + 1e-6])
+    assert np.any((height > 0.045) & (height <= 0.05 + 1e-6))  # a station at the flange top
+    assert len(fm.bead_nodes) > len(base.mesh.bead_nodes)
     ut = ex.build_tire(ex.VARIANTS["under_tread_as_tread"], st)
     assert ut.rubber[2].shear_modulus_Pa == pytest.approx(base.rubber[1].shear_modulus_Pa,
                                                           rel=0.01)
@@ -176,3 +181,38 @@ def test_structure_variants_change_what_they_name_and_the_mass_says_structure_is
     thick = ex.build_tire(ex.VARIANTS["sidewall_rubber_16mm"], st)
     assert thick.tire_mass_kg() - m0 == pytest.approx(sw["sidewall upper"]
                                                       + sw["sidewall lower"], rel=0.15)
+
+
+def _band_width_m(mesh, part):
+    """Developed width (m) of the band a rubber part covers, from the outer-surface
+    y of its hexahedra's nodes on one circumferential ring (x > 0 half excluded)."""
+    conn = mesh.hex_conn[mesh.hex_part == part]
+    y = mesh.X[np.unique(conn), 1]
+    return float(y.max() - y.min())
+
+
+def test_outline_meshes_have_the_same_lugs_and_parts_on_every_preset():
+    """With lugs meshed on their outline, the presets differ in resolution only: the meshed
+    lug area agrees within 5 % between coarse, standard and fine (a staircase of cell
+    centres changed it by 12.5 % from coarse to standard), each of the 42 lugs is a block of
+    whole cells (the same number of cells per lug), and the under-tread band (part 2) has the
+    same width on every preset within 1 mm (it ends on a section station at the tread
+    edge)."""
+    meshes = [build_tire_mesh(TireGeometry.hlfs(), p) for p in ("coarse", "standard", "fine")]
+    assert all(m.info["lug_mesh"] == "outline" for m in meshes)
+    areas = np.array([m.info["lug_area_meshed_m2"] for m in meshes])
+    assert np.ptp(areas) / areas.mean() < 0.05
+    for m in meshes:
+        assert m.info["lug_cells"] % 42 == 0
+    widths = [_band_width_m(m, 2) for m in meshes]
+    assert max(widths) - min(widths) < 1e-3
+
+
+def test_outline_lugs_refuse_divisions_that_cannot_carry_the_pattern():
+    res = MeshResolution(n_theta=48, n_section=12, lug_mesh="outline")
+    with pytest.raises(ValueError, match="multiple of lug_count"):
+        build_tire_mesh(TireGeometry.hlfs(), res)
+    auto = build_tire_mesh(TireGeometry.hlfs(), MeshResolution(n_theta=48, n_section=12))
+    assert auto.info["lug_mesh"] == "cell_centres"
+    with pytest.raises(ValueError, match="lug_mesh"):
+        MeshResolution(n_theta=84, n_section=20, lug_mesh="staircase")
