@@ -203,6 +203,27 @@ carcass_crown_angle_deg=45 --fixed under_tread_modulus_scale=13 --fixed tread_ba
 start: the search that found the start is the sequence above). The calibrated tire weighs
 28.1 kg (printed 37.2 kg; the printed cards' tire 25.3 kg).
 
+Status, session 8 (24 Dec 2026). Every figure of session 7 above was measured on the old
+coarse grid, whose lugs (cells picked by their centres) were larger and stiffer than the
+converged ones: the coarse tire was 18 % stiffer vertically than ``standard`` and k_cx
+differed by 38 %. With the lugs meshed on their outline (``fe_backend.tire.mesh``, coarse
+84 x 26, converged within 3 % against standard) the shipped set gives k_tot 268.6 (+7.5 %),
+k_l 243.3 (-20.2 %), k_cx 282.7 N/mm (-6.4 %) on ``coarse`` and 259.8 / 233.7 / 288.4 on
+``standard``: the lateral target is missed. Probes from the set on ``coarse`` (k_tot / k_l /
+k_cx): crown 55 deg 265.0 / 240.6 / 278.7; crown 70 deg 263.7 / 220.8 / 274.3 (radial flank
+cords lower k_l); lugs x0.7 253.2 / 219.7 / 237.0; sidewall rubber x10 277.7 / 251.6 / 288.0
+and x30 283.4 / 254.0 / 291.6 (flank bending does not separate the lateral from the
+vertical); flank carcass x4.5 (beyond its bound of 3) k_l 266.6 with the sidewall share 517
+-> 660 N/mm and the tread share 488 -> 478. Log sensitivities (d ln k / d ln x) of the lugs
+0.16 / 0.29 / 0.49, of the card-6 parent sheet 0.14 / 0.15 / 0.06: every bounded lever raises
+k_l with k_tot, and a least-squares step onto all three needs the lugs x13 and the parent
+sheet x0.03. The model's ratio k_l (193 kPa) / k_tot (103 kPa) is 0.91 against the measured
+1.22, while its vertical curve is progressive (216 N/mm below 2 kN, 368 N/mm over 20-100 % of
+the load at 193 kPa; secant 268.6 / 304.4 / 323.2 N/mm at 103 / 193 / 275 kPa) where the
+study reports the measured curve linear. Open: what in the tire makes the measured vertical
+linear and soft against a stiff lateral (tread-shoulder contact growth, pressure sensitivity
+of the flank, the bead region).
+
 References
 ----------
 Sharifi, M. (2020). Modelling and validation of agricultural tire-terrain interaction. MASc
