@@ -49,23 +49,19 @@ def test_coarse_and_standard_vertical_stiffness_differ_by_less_than_10_percent()
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, raises=AssertionError,
-                   reason="k_cx is not mesh-converged: coarse 199.7 vs standard 124.1 N/mm "
-                          "(-38 %), measured 13 Dec 2026; the tread share (carcass to contact "
-                          "surface) falls 234 -> 149 N/mm and the sidewall share 1601 -> 1182: "
-                          "the staircase lug discretisation (coarse lugs are two edge-linked "
-                          "1 x 2 cell blocks, standard lugs 4-row staircases; see "
-                          "fe_backend.rigs.longitudinal)")
 def test_kcx_coarse_and_standard_differ_by_less_than_10_percent():
     """Longitudinal tread stiffness at the study's validation condition (193 kPa, 5898 N,
-    1500 N at the rim, rim locked; 10 us mass scaling, selectively integrated lugs) on the
-    ``coarse`` and ``standard`` meshes (examples/fe_convergence.py --kcx).
+    1500 N at the rim, rim locked; the calibration's rig: 4 us mass scaling, dynamic
+    relaxation, selectively integrated lugs, printed cards) on the ``coarse`` and
+    ``standard`` meshes (examples/fe_convergence.py --kcx).
 
     A converged discretisation gives the same static stiffness on both meshes within the
     10 % the issue accepts for the vertical stiffness; both runs close their energy balance
     within 2 % and reach the force. The series split (rim to carcass under the contact, to
-    the tread surface, to the ground) is printed for the record (pytest -s). (About 40 min
-    on a loaded machine, 1 thread.)"""
+    the tread surface, to the ground) is printed for the record (pytest -s). (With the lugs
+    picked cell by cell on a uniform grid: coarse 199.7 against standard 124.1 N/mm; on their
+    outline, 24 Dec 2026: 168.6 against 176.2, sidewall share 1809 against 1813, tread share
+    194 against 199 N/mm; about 7 min on one thread.)"""
     res = _load().main_kcx(("coarse", "standard"), threads=1)
     print(json.dumps(res, default=float))
     c, s = res["by_mesh"]["coarse"], res["by_mesh"]["standard"]
