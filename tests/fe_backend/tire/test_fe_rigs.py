@@ -22,7 +22,15 @@ def test_vertical_stiffness_rig_closes_energy_and_gives_a_record_identify_reads(
     ``vertical_stiffness``, ``at_load_N="condition"``): its k_tot is the Eq. 6-1 secant at
     6 kN, inside the band a 220/70B16 tire can have (150-600 N/mm; measured 250 N/mm), and
     below the rig's 20-100 % slope (a progressive curve)."""
-    out = VerticalStiffnessRig(pressure_Pa=193e3, load_N=6000.0).run(hlfs_tire("coarse"))
+    from dataclasses import replace
+
+    from fe_backend.tire import calibrate as cal
+
+    # the calibration's settings (4 us mass scaling, 40 ms hold): with the rig's own short
+    # hold the converged coarse tire still rang (rim 6309 N against ground 6036 N, 24 Dec 2026)
+    st = cal.RigSettings()
+    target = replace(cal.measured_targets()["k_tot"], pressure_Pa=193e3)
+    out = cal.vertical_rig(target, st).run(st.tire())
     run, rec, h = out["run"], out["record"], out["history"]
     assert run["reached_load"]
     assert run["energy_balance_error_inflation_1"] < 0.02
