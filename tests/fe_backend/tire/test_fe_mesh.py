@@ -184,8 +184,8 @@ def test_structure_variants_change_what_they_name_and_the_mass_says_structure_is
 
 
 def _band_width_m(mesh, part):
-    """Developed width (m) of the band a rubber part covers, from the outer-surface
-    y of its hexahedra's nodes on one circumferential ring (x > 0 half excluded)."""
+    """Lateral width (m) of the band a rubber part covers: the spread in y of all the nodes of
+    its hexahedra (both sides of the section)."""
     conn = mesh.hex_conn[mesh.hex_part == part]
     y = mesh.X[np.unique(conn), 1]
     return float(y.max() - y.min())
