@@ -177,6 +177,10 @@ class BeltStepReleaseRig:
         s.alpha[:] = alpha + self.hold_alpha_per_s
         held = s.run(t_rel, output_interval_s=self.output_interval_s, probes=probes)
         s.alpha[:] = alpha
+        # released: no load is left, and without a nodal-load callback the solver runs its
+        # fused steps in whole output intervals instead of one step per call
+        model.nodal_load = None
+        state["scale"] = state["moment"] = 0.0
         res = s.run(t_rel + self.release_s, output_interval_s=self.output_interval_s,
                     probes=probes)
         h0, h = held.history, res.history
