@@ -224,6 +224,25 @@ study reports the measured curve linear. Open: what in the tire makes the measur
 linear and soft against a stiff lateral (tread-shoulder contact growth, pressure sensitivity
 of the flank, the bead region).
 
+Status, session 9 (24 Dec 2026, coarse, calibrated set, one thread per run; k_tot / k_l /
+k_cx in N/mm, k_l's sidewall / tread shares from :func:`fe_backend.rigs.lateral.
+lateral_compliance_split`). Contact friction 0.8 -> 3: k_l 243.3 -> 254.4 (sliding
+fraction of the 19 contact nodes 0.16 -> 0): partial sliding costs 4 %. Card 7 with its
+cord modulus and in-plane shear modulus exchanged (cords 600 MPa, shear 1 MPa, a suspected
+column swap of the printed card): 307.3 / 220.4 / 305.8, sidewall share 517 -> 413: the
+belt plies' printed 600 MPa shear is what carries the contact load around the crown ring;
+that shear x3 and x10: k_l 243.3 and 241.1 (sidewall share 543 and 541), k_tot +3 %:
+saturated. Card-6 cord modulus x3: 286.7 / 263.0 / 287.9 (sidewall share 612; d ln k / d ln
+x 0.059 / 0.071 / 0.017). Pressure (lateral rig at 103 / 193 / 275 kPa): k_l 189.8 / 243.3 /
+246.0 with sidewall shares 324 / 517 / 628 and tread shares 491 / 488 / 421; the study's FE
+228 / 288 / 290 has the same saturating shape, 17-20 % higher. The flank share is nearly
+proportional to the pressure (extrapolated to 0 kPa: about 100 N/mm, the study's belt
+tables about 500 for k_by), the tread share (lugs and tread base) does not depend on it and
+is the limit from 193 kPa on: 305 N/mm with the 517 N/mm flank needs a 740 N/mm tread
+share. A linear solve on the measured sensitivities of the lugs, the flank stack and the
+parent sheet asks for the flank x150 and the parent sheet x0.002; no bounded combination of
+the levers measured reaches the three targets.
+
 References
 ----------
 Sharifi, M. (2020). Modelling and validation of agricultural tire-terrain interaction. MASc
