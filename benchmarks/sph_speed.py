@@ -31,6 +31,11 @@ and prints ``ratio_vs_pysph``, the ratio of our ``pair_interactions_per_s`` at 2
 PySPH's (its neighbours within the kernel's support radius, counted once per step, times
 steps per second from the difference of a short and a longer run, so that compilation and
 set-up cancel). Without PySPH the JSON says so in ``pysph`` and the benchmark still runs.
+PySPH 1.0b2 needs NumPy < 2, so it lives in its own venv (the recipe is in the message printed
+when it is missing). Measured 2026-12-24 (idle 2-core machine, ``--steps 200 --vs-pysph
+--pysph-python VENV/bin/python``): ours 73.2 M pair interactions/s (1.90 M particle-steps/s,
+38.5 neighbours), PySPH impact3d 6.83 M (36 962 particles, 173 neighbours, 0.94 s per step):
+``ratio_vs_pysph`` 10.7.
 """
 
 from __future__ import annotations
@@ -141,9 +146,11 @@ def _pysph_python(explicit: str | None) -> tuple[str | None, str]:
         if res.returncode == 0:
             return py, res.stdout.strip()
     return None, ("PySPH is not importable from " + ", ".join(candidates) + ": install "
-                  "PySPH 1.0b2 (it builds from source: Cython < 3, cyarray, compyle, NumPy < 2 "
-                  "(its extensions do not compile against NumPy 2) and a C++ compiler) or "
-                  "pass --pysph-python; ratio_vs_pysph not computed")
+                  "PySPH 1.0b2 (it builds from source against NumPy < 2: its extensions do "
+                  "not compile against NumPy 2; in a separate venv: pip install 'numpy<2' "
+                  "'cython<3.1' mako setuptools wheel, then pip install --no-build-isolation "
+                  "cyarray compyle, then pip install --no-build-isolation pysph==1.0b2) and "
+                  "pass --pysph-python VENV/bin/python; ratio_vs_pysph not computed")
 
 
 def _pysph_rate(python: str, steps: int, threads: int) -> dict:
