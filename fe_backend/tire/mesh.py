@@ -85,9 +85,10 @@ class TireGeometry:
         this height of the bead seat (all rubber layers) is tied to the rim with the bead,
         as the bead region (bead bundle, apex, ply turn-ups: far stiffer in bending than the
         membrane flank) lies against the flange under pressure. 0: only the bead station is
-        tied. On the coarse mesh (stations 25 mm apart along the carcass line) it ties the
-        first station above the bead (18 mm up); the coarse tire's lateral stiffness rises
-        11 % (138 -> 153 N/mm), its sidewall share 22 %.
+        tied. The outline meshes put a section station on the flange top (a feature line);
+        the uniform grid ties the stations within the height. On the old 84 x 20 uniform grid
+        the 25 mm tie raised the lateral stiffness 11 % (138 -> 153 N/mm), its sidewall share
+        22 %.
     """
 
     section_width_m: float = 0.220
@@ -107,6 +108,11 @@ class TireGeometry:
     shape_exponent: float = 3.5
     rim_flange_height_m: float = 0.025
 
+    @property
+    def lug_root_radius_m(self) -> float:
+        """Radius (m) of the tread base's outer surface, where the lugs stand."""
+        return self.outer_diameter_m / 2 - self.lug_depth_m
+
     def __post_init__(self) -> None:
         for name in ("section_width_m", "outer_diameter_m", "rim_diameter_m", "rim_width_m",
                      "lug_length_m", "lug_width_m", "tread_base_m", "sidewall_rubber_m",
@@ -125,7 +131,7 @@ class TireGeometry:
         if self.rim_width_m >= self.section_width_m - 2 * self.sidewall_rubber_m:
             raise ValueError("TireGeometry.rim_width_m must be smaller than the section width "
                              "inside the sidewall rubber")
-        crown = self.outer_diameter_m / 2 - self.lug_depth_m - self.tread_base_m
+        crown = self.lug_root_radius_m - self.tread_base_m
         if crown <= self.rim_diameter_m / 2 + 0.02:
             raise ValueError("TireGeometry: outer_diameter_m leaves no section height above the "
                              "rim after the lugs and tread base")
@@ -239,7 +245,7 @@ def _dense_carcass_line(g: TireGeometry):
     arc length (m), y, r (m)."""
     e = g.shape_exponent
     a = g.section_width_m / 2 - g.sidewall_rubber_m
-    r_crown = g.outer_diameter_m / 2 - g.lug_depth_m - g.tread_base_m
+    r_crown = g.lug_root_radius_m - g.tread_base_m
     yb, rb = g.rim_width_m / 2, g.rim_diameter_m / 2
     cphi = (yb / a) ** (e / 2)
     phib = math.acos(cphi)  # bead station below the widest point
@@ -256,6 +262,16 @@ def _dense_carcass_line(g: TireGeometry):
     return arc, y, r
 
 
+def _tangents_normals(s: np.ndarray, y: np.ndarray, r: np.ndarray):
+    """Unit tangents (ty, tr) and outward unit normals (ny, nr) of the carcass line sampled at
+    arc lengths ``s`` (m). The line runs counter-clockwise (right bead -> crown -> left
+    bead), so the outward normal is (tr, -ty)."""
+    ty, tr = np.gradient(y, s), np.gradient(r, s)
+    tn = np.hypot(ty, tr)
+    ty, tr = ty / tn, tr / tn
+    return ty, tr, tr, -ty
+
+
 def _carcass_line(g: TireGeometry, n: int, stations_m: np.ndarray | None = None):
     """Points (y, r) of the carcass line at ``n + 1`` stations (equally spaced in arc length,
     or at the arc lengths ``stations_m``), their outward unit normals and unit tangents, and
@@ -263,11 +279,7 @@ def _carcass_line(g: TireGeometry, n: int, stations_m: np.ndarray | None = None)
     arc, y, r = _dense_carcass_line(g)
     st = np.linspace(0.0, arc[-1], n + 1) if stations_m is None else stations_m
     ys, rs = np.interp(st, arc, y), np.interp(st, arc, r)
-    ty, tr = np.gradient(ys, st), np.gradient(rs, st)
-    tn = np.hypot(ty, tr)
-    ty, tr = ty / tn, tr / tn
-    # the line runs counter-clockwise (right bead -> crown -> left bead): outward = (tr, -ty)
-    ny, nr = tr, -ty
+    ty, tr, ny, nr = _tangents_normals(st, ys, rs)
     return ys, rs, ny, nr, ty, tr, st
 
 
@@ -276,11 +288,10 @@ def _feature_lines(g: TireGeometry) -> dict:
     mesh must follow: lug start and end, tread edge, shoulder edge, rim flange top; and the
     half length of the line. The lug's lateral extent is measured on the developed tread
     surface (arc length along the outer surface from the centre line), its end clipped at the
-    shoulder edge (lugs cover the crown and the shoulder)."""
+    shoulder edge (lugs cover the crown and the shoulder); and the table ``surface_d_m`` ->
+    ``surface_m`` from the carcass-line distance to the developed surface distance."""
     arc, y, r = _dense_carcass_line(g)
-    ty, tr = np.gradient(y, arc), np.gradient(r, arc)
-    tn = np.hypot(ty, tr)
-    ny, nr = tr / tn, -ty / tn
+    _, _, ny, nr = _tangents_normals(arc, y, r)
     psi = _inclination_deg(ny, nr)
     half = 0.5 * arc[-1]
     side = arc <= half  # the right half, bead to crown: arc from the centre is half - arc
@@ -301,7 +312,7 @@ def _feature_lines(g: TireGeometry) -> dict:
     out = {"half_m": half, "tread_edge_m": first_crossing(psi_d, g.tread_edge_deg),
            "shoulder_edge_m": first_crossing(psi_d, g.shoulder_edge_deg),
            "flange_top_m": None, "lug_start_m": None, "lug_end_m": None,
-           "lug_start_surface_m": g.lug_start_m}
+           "surface_d_m": d, "surface_m": surface}
     if g.rim_flange_height_m > 0:
         above = r_d - r_d[-1] - g.rim_flange_height_m  # falls towards the bead
         k = int(np.argmax(above <= 0))
@@ -316,7 +327,6 @@ def _feature_lines(g: TireGeometry) -> dict:
         out["lug_start_m"] = start if start > 0 else None
         out["lug_end_m"] = end
         out["lug_end_surface_m"] = float(np.interp(end, d, surface))
-    out["surface_of"] = lambda dd: np.interp(dd, d, surface)
     return out
 
 
@@ -359,16 +369,16 @@ def _outline_stations(g: TireGeometry, ns: int, features: dict) -> np.ndarray | 
     return half - d
 
 
-def _outline_angles(g: TireGeometry, nt: int) -> np.ndarray | None:
+def _outline_angles(g: TireGeometry, nt: int) -> tuple[np.ndarray | None, int]:
     """Circumferential node angles (rad, before the lug shear) with grid lines on the edges of
     every lug of both rows: per pitch the right row's lug, a gap, the left row's lug, a gap;
-    and the number of cells across a lug; None if ``nt`` is not a multiple of ``lug_count``
-    of at least twice it."""
+    and the number of cells across a lug; ``(None, 0)`` if ``nt`` is not a multiple of
+    ``lug_count`` of at least twice it, or the lug is wider than half a pitch."""
     per_row = g.lug_count // 2
     if nt % g.lug_count or nt < 2 * g.lug_count:
         return None, 0
     pitch = 2 * np.pi / per_row
-    r_out = g.outer_diameter_m / 2 - g.lug_depth_m
+    r_out = g.lug_root_radius_m
     lug = g.lug_width_m / math.cos(math.radians(g.lug_angle_deg)) / r_out  # rad, along arc
     if not 0 < lug < pitch / 2:
         return None, 0
@@ -429,8 +439,8 @@ def _outline_grid(g: TireGeometry, res: MeshResolution) -> dict | None:
     offset = np.zeros(ns + 1)
     lug_cells = np.zeros((nt, ns), dtype=bool)
     if has_lugs:
-        r_out = g.outer_diameter_m / 2 - g.lug_depth_m
-        s = features["surface_of"](np.abs(d))
+        r_out = g.lug_root_radius_m
+        s = np.interp(np.abs(d), features["surface_d_m"], features["surface_m"])
         s0, s1 = g.lug_start_m, features["lug_end_surface_m"]
         offset = math.tan(math.radians(g.lug_angle_deg)) * np.clip(s - s0, 0.0, s1 - s0) / r_out
         start = features["lug_start_m"] or 0.0
@@ -513,7 +523,7 @@ def build_tire_mesh(geometry: TireGeometry | None = None,
 
     # lugs: cells (i, j) of the outer tread surface under a lug footprint
     lug_cells = np.zeros((nt, ns), dtype=bool)
-    r_out = g.outer_diameter_m / 2 - g.lug_depth_m
+    r_out = g.lug_root_radius_m
     if outline is not None:
         lug_cells = outline["lug_cells"]
     elif g.lug_count and g.lug_depth_m > 0:
