@@ -239,9 +239,15 @@ x 0.059 / 0.071 / 0.017). Pressure (lateral rig at 103 / 193 / 275 kPa): k_l 189
 proportional to the pressure (extrapolated to 0 kPa: about 100 N/mm, the study's belt
 tables about 500 for k_by), the tread share (lugs and tread base) does not depend on it and
 is the limit from 193 kPa on: 305 N/mm with the 517 N/mm flank needs a 740 N/mm tread
-share. A linear solve on the measured sensitivities of the lugs, the flank stack and the
-parent sheet asks for the flank x150 and the parent sheet x0.002; no bounded combination of
-the levers measured reaches the three targets.
+share. A squarer section (shape exponent 5 instead of 3.5): 256.0 / 233.4 / 317.3 (sidewall
+share 459, tread 506); a 75 mm bead tie instead of 50 mm: 275.6 / 262.0 / 287.0 (sidewall
+634, tread 484; d ln k / d ln h 0.064 / 0.183 / 0.037, the best-separating lever, as at 25
+-> 50 mm). A linear solve on the measured sensitivities of the lugs, the flank stack and
+the parent sheet asks for the flank x150 and the parent sheet x0.002, on the tie, the lugs
+and the section shape for a tie x23: no bounded combination of the levers measured reaches
+the three targets. The tread share is half a hand estimate for the 3.4 lugs in contact
+fully gripped (along-lug shear 500 kN/m and across-lug bending 171 kN/m per lug: about 1060
+N/mm laterally), with 16-20 contact nodes on ``coarse``.
 
 References
 ----------
