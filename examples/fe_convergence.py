@@ -23,6 +23,14 @@ force and the contact (nodes, lug nodes, lug blocks, sliding fraction)::
 
     NUMBA_NUM_THREADS=1 python examples/fe_convergence.py --kcx [preset ...]
 
+Measured 2026-12-24 (printed cards, selectively integrated lugs, 193 kPa, 6 kN; rig fit over
+20-100 % of the load / Eq. 6-1 secant, N/mm): ``coarse`` 84 x 26 336.9 / 287.4, ``standard``
+168 x 32 327.7 / 278.9, ``fine`` 336 x 56 (3 rubber, 3 lug layers; 60 984 hexahedra, dt 1.39
+us, 106 907 steps, 1606 s on one thread) 317.6 / 267.3. Against fine: coarse +6.1 / +7.5 %,
+standard +3.2 / +4.3 %; monotonic, but the standard-to-fine step (which also adds layers
+through the thickness) is as large as coarse-to-standard, so the meshes are not yet in the
+asymptotic range and no convergence order is claimed.
+
 Issue #4 acceptance: ``coarse`` and ``standard`` differ by less than 10 % in vertical
 stiffness. The convergence check uses the rig's fit (one fixed load window, 20-100 % of the
 load, the same on every mesh) and the secant; ``identify``'s slope is printed too, but it
