@@ -1,8 +1,9 @@
 """Rigid box walls of the SPH soil by mirror (ghost) particles.
 
 Each soil particle near a wall face gets a ghost mirrored through that face (and through the
-edges and the corner where several faces are near: up to 7 ghosts). "Near" is closer than
-``reach - d_min`` (m), ``reach`` the neighbour search radius 2 h + skin and ``d_min`` the
+edges and the corner where several faces are near: up to 7 ghosts; in a box thinner than
+twice the reach a particle can be near both faces of one axis and is mirrored through each:
+up to 26). "Near" is closer than ``reach - d_min`` (m), ``reach`` the neighbour search radius 2 h + skin and ``d_min`` the
 distance of the soil particle closest to that face at the build: a ghost of a parent at
 ``d_p`` is at least ``d_p + d_min`` from every soil particle, and until the next build
 (no particle moves more than skin / 2) at least ``d_p + d_min - skin``; so a ghost with
@@ -41,23 +42,42 @@ __all__ = ["make_ghosts", "face_reach", "update_ghosts", "update_sources", "upda
 
 @njit_serial
 def _near_axis(xa, lo, hi, wall_lo, wall_hi, reach_lo, reach_hi):
-    """1 near a low wall, 2 near a high wall, 0 otherwise, for one axis."""
+    """Bit 0: near the low wall, bit 1: near the high wall, for one axis (both in a box
+    thinner than twice the reach)."""
+    flags = 0
     if wall_lo != 0 and xa - lo < reach_lo:
-        return 1
+        flags |= 1
     if wall_hi != 0 and hi - xa < reach_hi:
-        return 2
-    return 0
+        flags |= 2
+    return flags
 
 
 @njit_serial
 def _near(x, i, lo, hi, wall_lo, wall_hi, reach_lo, reach_hi):
-    """Per axis (a 3-tuple): 1 near a low wall, 2 near a high wall, 0 otherwise."""
+    """Per axis (a 3-tuple): the :func:`_near_axis` flags."""
     return (_near_axis(x[i, 0], lo[0], hi[0], wall_lo[0], wall_hi[0], reach_lo[0],
                        reach_hi[0]),
             _near_axis(x[i, 1], lo[1], hi[1], wall_lo[1], wall_hi[1], reach_lo[1],
                        reach_hi[1]),
             _near_axis(x[i, 2], lo[2], hi[2], wall_lo[2], wall_hi[2], reach_lo[2],
                        reach_hi[2]))
+
+
+@njit_serial
+def _images(flags):
+    """Mirror choices of one axis: 1 (itself) plus one per near face."""
+    return 1 + (flags & 1) + (flags >> 1)
+
+
+@njit_serial
+def _digit(flags, j):
+    """The j-th mirror choice of one axis (0 itself, 1 low face, 2 high face), in that order
+    over the faces that are near."""
+    if j == 0:
+        return 0
+    if j == 1 and (flags & 1):
+        return 1
+    return 2
 
 
 @njit_serial
@@ -90,30 +110,26 @@ def make_ghosts(x, n_real, lo, hi, wall_lo, wall_hi, reach):
     reach_lo, reach_hi = face_reach(x, n_real, lo, hi, reach)
     total = 0
     for i in range(n_real):
-        n0, n1, n2 = _near(x, i, lo, hi, wall_lo, wall_hi, reach_lo, reach_hi)
-        k = (2 if n0 != 0 else 1) * (2 if n1 != 0 else 1) * (2 if n2 != 0 else 1)
-        total += k - 1
+        f0, f1, f2 = _near(x, i, lo, hi, wall_lo, wall_hi, reach_lo, reach_hi)
+        total += _images(f0) * _images(f1) * _images(f2) - 1
     parent = np.empty(total, dtype=np.int64)
     code = np.empty(total, dtype=np.int64)
     g = 0
     for i in range(n_real):
-        n0, n1, n2 = _near(x, i, lo, hi, wall_lo, wall_hi, reach_lo, reach_hi)
-        if n0 == 0 and n1 == 0 and n2 == 0:
+        f0, f1, f2 = _near(x, i, lo, hi, wall_lo, wall_hi, reach_lo, reach_hi)
+        if f0 == 0 and f1 == 0 and f2 == 0:
             continue
-        for mask in range(1, 8):
-            # the faces in ``mask`` (bit a: axis a) must all be near
-            if ((mask & 1) and n0 == 0) or ((mask & 2) and n1 == 0) or ((mask & 4) and n2 == 0):
-                continue
-            c = 0
-            if mask & 1:
-                c += n0
-            if mask & 2:
-                c += 3 * n1
-            if mask & 4:
-                c += 9 * n2
-            parent[g] = i
-            code[g] = c
-            g += 1
+        # axis 0 varies fastest: with one near face per axis the order is x, y, xy, z, xz,
+        # yz, xyz as before
+        for j2 in range(_images(f2)):
+            for j1 in range(_images(f1)):
+                for j0 in range(_images(f0)):
+                    c = _digit(f0, j0) + 3 * _digit(f1, j1) + 9 * _digit(f2, j2)
+                    if c == 0:
+                        continue
+                    parent[g] = i
+                    code[g] = c
+                    g += 1
     return parent, code
 
 

@@ -28,9 +28,10 @@ Measured quantities (all from the particles, SI):
 * deposit thickness profile h(x) = sum of nominal particle volumes m / rho0 in bins of one
   spacing along x, divided by bin width x slab width (so a full particle layer is one
   spacing thick, independent of the particles' current density);
-* run-out front L(t): the far edge of the farthest bin whose thickness is at least
-  ``front_threshold`` spacings (default 1: one full particle layer); isolated particles
-  thrown ahead of the deposit are not the front;
+* run-out front L(t): the far edge of the deposit, the run of bins at least
+  ``front_threshold`` spacings thick (default 1: one full particle layer) that starts at the
+  back wall; isolated particles and clumps thrown ahead of the deposit are not the front
+  (the farthest such bin, detached or not, is recorded too: ``front_farthest``);
 * final height H_inf: the highest particle top (z + dp/2) at rest;
 * time to rest: the first sample after the kinetic-energy peak where the kinetic energy of
   the deposit (the particles behind the front + 2 spacings) is below ``rest_fraction``
@@ -65,18 +66,26 @@ dp = L0 / 20, phi = 30 deg; the findings behind ``tests/fe_backend/soil/test_sph
    which sigma / rho^2 blew up (NaN). A granular soil cannot be looser than its loosest
    packing: the particle's volume is capped at m / (density_floor rho0).
 
-Measured (``python examples/sph_column_collapse.py``, phi = phi_b = 30 deg, one thread): run-out
-(L_inf - L0) / L0 = 0.54, 1.25, 2.06, 4.20, 5.50 at a = 0.5, 1, 1.5, 3, 4, i.e. 0.90, 1.04,
-1.15, 1.06, 1.15 of Lube's; H_inf / H0 = 1.00, 0.84, 0.69, 0.47, 0.39. Not converged in the
-spacing: at a = 1 the one-layer front is 1.10, 1.25, 1.57 L0 at dp = L0/10, L0/20, L0/30,
-while the deposit thicker than 0.1 L0 ends at 1.10, 1.10, 1.13 L0: the body of the deposit
-converges, the thin toe (thinner than 0.05 L0) grows longer as dp falls. A density cap of
-0.8 rho0 instead of 0.5 changes a = 1.5 and 4 from 1.15 to 1.18 and 1.17 of Lube's.
-Re-measured after 26883af (same sweep, same five ratios to the last digit: 0.903, 1.042,
-1.146, 1.063, 1.149). At a = 0.5 the front moves in whole bins of one spacing, 8 % of
-Lube's 0.6 L0 at the sweep's L0/24: run-out 0.600, 0.542, 0.633 L0 at dp = L0/20, /24, /30
-(ratios 1.00, 0.90, 1.06), so that point's miss is within the measure's quantum; the
-+15 % at a = 1.5 and 4 is not (the run-out grows with resolution, see a = 1 above).
+Measured (``python examples/sph_column_collapse.py``, phi = phi_b = 30 deg, one thread, 24 Dec
+2026, run-out (L_inf - L0) / L0 over Lube's at a = 0.5, 1, 1.5, 3, 4): 0.97, 1.13, 0.83, 0.81,
+1.00 at the sweep's spacings (L0/24 ... L0/10; H_inf / H0 1.00, 0.85, 0.70, 0.47, 0.39), and
+1.07, 1.22, 1.23, 0.98, 1.14 with every spacing divided by 1.5 (``--refine 1.5``): the
+acceptance's 10 % is not met, and the run-out still grows with resolution. The farthest
+full bin gives 1.11, 1.79, 1.42, 1.24, 1.50 (1.39, 1.58, 1.53, 1.54, 1.34 refined): the toe
+is a sheet about one layer thick that breaks into clumps, which is why the front is the end
+of the connected deposit. Mohr-Coulomb instead of the plane-strain Drucker-Prager cone (phi
+30 deg in every stress state): 0.96, 1.11, 0.73 at a = 1, 1.5, 3; the cone at phi = 33 deg:
+0.88, 0.94, 0.61 (the cone's plane-strain match with psi = 0 is the Mohr-Coulomb angle
+asin(3 alpha_phi) = 28.7 deg for phi = 30 deg).
+
+Figures measured before 24 Dec 2026 (0.90, 1.04, 1.15, 1.06, 1.15 of Lube's, farthest full
+bin) came from an asymmetric slab: before the per-face mirror reach of c0319d7 a particle
+2.5 spacings from one side wall of the 4-layer slab (reach 2.7 spacings) was mirrored
+through that wall only, not through the other one 1.5 spacings away, so the two walls were
+not mirror images of each other. A 6-layer slab (no particle near both walls) gives the
+present figures with both the old and the new ghosts (a = 1.5: 1.424 farthest, to the last
+digit), and the ghosts now mirror a particle through both faces of an axis when it is near
+both (:mod:`fe_backend._kernels.sph_boundary`).
 
 References
 ----------
@@ -252,12 +261,20 @@ def deposit_profile(x: np.ndarray, m: np.ndarray, density: float, spacing: float
     return edges, vol / (spacing * width)
 
 
-def front_position(x, m, density, spacing, width, threshold: float = 1.0) -> float:
-    """Far edge (m) of the farthest bin whose deposit thickness is at least ``threshold``
-    spacings (see :func:`deposit_profile`); 0 if there is none."""
+def front_position(x, m, density, spacing, width, threshold: float = 1.0,
+                   connected: bool = True) -> float:
+    """Far edge (m) of the deposit (see :func:`deposit_profile`): ``connected`` (default)
+    the last bin of the run of bins at least ``threshold`` spacings thick that starts at the
+    back wall (a clump that left the deposit, however thick, is not its front); else the
+    far edge of the farthest such bin. 0 if the first bin is thinner."""
     edges, thick = deposit_profile(x, m, density, spacing, width)
-    full = np.nonzero(thick >= threshold * spacing * (1.0 - 1e-9))[0]
-    return float(edges[full[-1] + 1]) if full.size else 0.0
+    full = thick >= threshold * spacing * (1.0 - 1e-9)
+    if connected:
+        thin = np.nonzero(~full)[0]
+        end = int(thin[0]) if thin.size else full.shape[0]
+        return float(edges[end])
+    idx = np.nonzero(full)[0]
+    return float(edges[idx[-1] + 1]) if idx.size else 0.0
 
 
 @dataclass(frozen=True)
@@ -292,7 +309,9 @@ class CollapseResult:
                 "height_m": self.height, "runout_m": self.runout,
                 "runout_ratio_1": self.runout_ratio, "final_height_m": self.final_height,
                 "final_height_ratio_1": self.final_height / self.height,
-                "time_to_rest_s": self.time_to_rest, "volume_ratio_1": self.volume_ratio}
+                "time_to_rest_s": self.time_to_rest, "volume_ratio_1": self.volume_ratio,
+                "runout_farthest_ratio_1": (float(self.record.columns["front_farthest"][-1])
+                                            - self.length) / self.length}
 
 
 @dataclass(frozen=True)
@@ -413,7 +432,7 @@ class ColumnCollapseRig:
         vol0 = float((solver.m[:n] / solver.rho[:n]).sum())
         t_max = self.max_time or 12.0 * math.sqrt(H0 / G) + 4.0 * math.sqrt(L0 / G)
         every = max(1, int(round(self.sample_interval / solver.dt)))
-        ts, fronts, heights, kes, ke_all = [0.0], [L0], [H0], [0.0], [0.0]
+        ts, fronts, farthest, heights, kes, ke_all = [0.0], [L0], [L0], [H0], [0.0], [0.0]
         ke_peak, t_rest = 0.0, None
         while solver.t < t_max:
             solver.run(every)
@@ -423,6 +442,8 @@ class ColumnCollapseRig:
                                          f"at t = {solver.t:.4f} s")
             ke_i = 0.5 * m * (v * v).sum(axis=1)
             front = front_position(x, m, rho0, dp, width, self.front_threshold)
+            farthest.append(front_position(x, m, rho0, dp, width, self.front_threshold,
+                                           connected=False))
             ke = float(ke_i[x[:, 0] <= front + 2.0 * dp].sum())
             ts.append(solver.t)
             fronts.append(front)
@@ -448,12 +469,15 @@ class ColumnCollapseRig:
         record = Record.from_columns(
             "column_collapse",
             {"t_s": np.array(ts), "front_m": np.array(fronts), "runout_m": np.array(fronts) - L0,
+             "front_farthest_m": np.array(farthest),
              "height_m": np.array(heights), "kinetic_energy_J": np.array(kes),
              "kinetic_energy_all_J": np.array(ke_all)},
             condition={}, rig=rig, source="fe_backend.soil.collapse.ColumnCollapseRig",
             descriptions={"t_s": "time since the gate was removed",
-                          "front_m": "farthest deposit bin at least front_threshold spacings "
-                                     "thick, from the back wall",
+                          "front_m": "far edge of the deposit: the run of bins at least "
+                                     "front_threshold spacings thick from the back wall",
+                          "front_farthest_m": "far edge of the farthest bin at least "
+                                              "front_threshold spacings thick",
                           "runout_m": "front minus the initial column length L0",
                           "height_m": "highest particle top",
                           "kinetic_energy_J": "kinetic energy of the particles behind the "

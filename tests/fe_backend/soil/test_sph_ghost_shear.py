@@ -46,25 +46,57 @@ def test_floor_ghost_shear_sign(noslip):
 
 
 def _full_ghosts(x, lo, hi, wall_lo, wall_hi, reach):
-    """Every mirror image (faces, edges, corner) of every particle closer than ``reach``
-    to the faces involved: the rule before the per-face reach, in NumPy."""
+    """Every mirror image (faces, edges, corner; per axis through the low or the high face)
+    of every particle closer than ``reach`` to the faces involved: the rule before the
+    per-face reach, in NumPy."""
+    import itertools
     out = {}
     for i, p in enumerate(x):
-        near = []
+        options = []
         for a in range(3):
+            opt = [0]
             if wall_lo[a] and p[a] - lo[a] < reach:
-                near.append((a, 1))
-            elif wall_hi[a] and hi[a] - p[a] < reach:
-                near.append((a, 2))
-        for mask in range(1, 1 << len(near)):
+                opt.append(1)
+            if wall_hi[a] and hi[a] - p[a] < reach:
+                opt.append(2)
+            options.append(opt)
+        for digits in itertools.product(*options):
+            if not any(digits):
+                continue
             g = p.copy()
             code = 0
-            for b, (a, d) in enumerate(near):
-                if mask & (1 << b):
+            for a, d in enumerate(digits):
+                if d:
                     g[a] = 2.0 * (lo[a] if d == 1 else hi[a]) - p[a]
                     code += d * 3 ** a
             out[(i, code)] = g
     return out
+
+
+def test_thin_box_mirrors_through_both_faces():
+    """In a slab three spacings thin (h = 1.2 dp, reach 2.7 dp) the middle particles are
+    near both side walls: every image of the full rule within the search radius of a soil
+    particle is made, among them mirrors through the low and through the high face of the
+    same particle (missing the far one made a 4-layer collapse slab's walls asymmetric)."""
+    rng = np.random.default_rng(5)
+    dp = 0.01
+    reach = 2 * 1.2 * dp + 0.3 * dp
+    g = (np.arange(8) + 0.5) * dp
+    gx, gy, gz = np.meshgrid(g[:8], g[:3], g[:4], indexing="ij")
+    x = np.column_stack([gx.ravel(), gy.ravel(), gz.ravel()])
+    x += rng.uniform(-0.1, 0.1, x.shape) * dp
+    lo, hi = np.zeros(3), np.array([8 * dp, 3 * dp, 1.0])
+    wall_lo = np.array([1, 1, 1], dtype=np.int64)
+    wall_hi = np.array([1, 1, 0], dtype=np.int64)
+    parent, code = kb.make_ghosts(x, x.shape[0], lo, hi, wall_lo, wall_hi, reach)
+    made = set(zip(parent.tolist(), code.tolist()))
+    full = _full_ghosts(x, lo, hi, wall_lo, wall_hi, reach)
+    assert made <= set(full)
+    for key, gpos in full.items():
+        if np.sqrt(((x - gpos) ** 2).sum(axis=1)).min() < reach - 0.3 * dp:
+            assert key in made, key
+    both = {i for i, c in made if (c // 3) % 3 == 1} & {i for i, c in made if (c // 3) % 3 == 2}
+    assert len(both) >= 8
 
 
 def test_dropped_ghosts_are_never_listed():
