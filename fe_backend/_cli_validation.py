@@ -83,10 +83,11 @@ def register(sub) -> None:
     p.add_argument("--mesh", choices=_PRESETS, default="coarse",
                    help="settings preset (fe_backend.validation.PRESETS): tiny = 24 x 8 tire "
                    "without lugs at 20 us mass scaling, 80/40 mm soil particles (tests); "
-                   "quick = 48 x 12 lugged tire; coarse = the calibration's 84 x 20 lugged "
-                   "tire at 10 us mass scaling and the soil calibration's settings; the "
-                   "coupled runs use the 24 x 8 tire at 20 us (stress: the 40 mm stress bed; "
-                   "lateral on soil: the coarse bed) in quick and coarse")
+                   "quick = 48 x 12 lugged tire; coarse = the calibration's lugged tire "
+                   "(84 x 26, three layers through rubber and lugs, 4 us mass scaling) and "
+                   "the soil calibration's settings; the coupled runs use the 24 x 8 tire at "
+                   "20 us (stress: the 40 mm stress bed; lateral on soil: the coarse bed) in "
+                   "quick and coarse")
     p.add_argument("--cases", nargs="+", choices=_CASES, metavar="CASE",
                    help=f"cases to run (default all: {', '.join(_CASES)})")
     p.add_argument("--store", metavar="DIR", default=None,

@@ -204,10 +204,18 @@ class ValidationSettings:
         return d
 
 
+#: the mesh the shipped calibrated tire set was fitted on (``rigidring fe calibrate --mesh
+#: 84,26,3,3``): two layers through the lugs and the rubber (the ``coarse`` preset) leave
+#: the lateral stiffness 9 % high (84 x 26: 243.3 against 221.1 N/mm with three layers;
+#: 168 x 32 with three: 218.7), see :mod:`fe_backend.tire.calibrate`
+CALIBRATION_MESH = {"n_theta": 84, "n_section": 26, "n_rubber": 3, "n_lug": 3}
+
 #: ``tiny``: the smallest configuration that measures each quantity at all (tests);
 #: ``quick``: the 48 x 12 lugged tire on rigid ground; ``coarse``: the calibration mesh
-#: (84 x 20, lugged) at 10 us mass scaling, the calibration's soil settings, the coupled
-#: runs on the 24 x 8 tire at 20 us (the coupled rigs' CI setting)
+#: (:data:`CALIBRATION_MESH`: the coarse 84 x 26 grid with three hexahedron layers through
+#: the rubber and the lugs) with the calibration's rig settings (4 us mass scaling), the
+#: calibration's soil settings, the coupled runs on the 24 x 8 tire at 20 us (the coupled
+#: rigs' CI setting)
 PRESETS = {
     "tiny": ValidationSettings(
         name="tiny", rigs={"mesh": {"n_theta": 24, "n_section": 8, "n_rubber": 1, "n_lug": 1},
@@ -235,7 +243,8 @@ PRESETS = {
     # the stress case rolls the lugged 48 x 12 tire: its patch carries the 2 kN as the real
     # tire's does (calibrated card: 17.2 kPa at 200 mm against 21.6 under the 24 x 8 tire
     # without lugs, measured 16.6)
-    "coarse": ValidationSettings(stress_mesh={"n_theta": 48, "n_section": 12, "n_rubber": 1,
+    "coarse": ValidationSettings(rigs={"mesh": dict(CALIBRATION_MESH)},
+                                 stress_mesh={"n_theta": 48, "n_section": 12, "n_rubber": 1,
                                               "n_lug": 1}),
 }
 

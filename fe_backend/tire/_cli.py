@@ -63,8 +63,10 @@ def register(sub) -> None:
         "rigs (minutes on the coarse mesh); evaluations are stored in --cache-dir so an "
         "interrupted run resumes. Prints the parameters, the achieved stiffnesses (N/mm) and "
         "the change from the printed cards.")
-    c.add_argument("--mesh", choices=_PRESETS, default="coarse",
-                   help="mesh preset (default coarse)")
+    c.add_argument("--mesh", default="coarse", metavar="MESH",
+                   help="mesh preset (coarse, standard, fine; default coarse) or "
+                   "N_THETA,N_SECTION,N_RUBBER,N_LUG divisions, e.g. 84,26,3,3 (the coarse "
+                   "grid with three layers through the rubber and the lugs)")
     c.add_argument("--target-dt-s", type=float, default=None, metavar="DT",
                    help="mass-scaling target time step in s (default: the rig settings', "
                    "fe_backend.tire.calibrate.RigSettings.target_dt_s, 4e-6; 0 for none)")
@@ -123,8 +125,8 @@ def _pairs(items, flag: str) -> dict:
     return out
 
 
-def _mesh_spec(text: str):
-    """``--jacobian-mesh``: a preset name or ``N_THETA,N_SECTION,N_RUBBER,N_LUG``."""
+def _mesh_spec(text: str, flag: str = "--jacobian-mesh"):
+    """``--mesh`` / ``--jacobian-mesh``: a preset name or ``N_THETA,N_SECTION,N_RUBBER,N_LUG``."""
     if text in _PRESETS:
         return text
     parts = text.split(",")
@@ -133,14 +135,14 @@ def _mesh_spec(text: str):
     except ValueError:
         n = []
     if len(n) != 4:
-        raise FECliError(f"--jacobian-mesh expects a preset ({', '.join(_PRESETS)}) or four "
+        raise FECliError(f"{flag} expects a preset ({', '.join(_PRESETS)}) or four "
                          f"integers N_THETA,N_SECTION,N_RUBBER,N_LUG, got {text!r}")
     from .mesh import MeshResolution
 
     try:
         MeshResolution(*n)
     except ValueError as exc:
-        raise FECliError(f"--jacobian-mesh: {exc}") from None
+        raise FECliError(f"{flag}: {exc}") from None
     return dict(zip(("n_theta", "n_section", "n_rubber", "n_lug"), n))
 
 
@@ -251,7 +253,7 @@ def _calibrate(args) -> int:
         raise FECliError(f"--start: {sorted(unknown)} not among the varied parameters {names}")
     from dataclasses import replace
 
-    settings = RigSettings(mesh=args.mesh, threads=args.threads)
+    settings = RigSettings(mesh=_mesh_spec(args.mesh, "--mesh"), threads=args.threads)
     if args.target_dt_s is not None:
         settings = replace(settings, target_dt_s=args.target_dt_s or None)
     jac = None

@@ -249,6 +249,37 @@ the three targets. The tread share is half a hand estimate for the 3.4 lugs in c
 fully gripped (along-lug shear 500 kN/m and across-lug bending 171 kN/m per lug: about 1060
 N/mm laterally), with 16-20 contact nodes on ``coarse``.
 
+Status, session 10 (24 Dec 2026; the calibration mesh ``84,26,3,3``: the coarse grid with
+three hexahedron layers through the rubber and the lugs, :data:`fe_backend.validation.
+CALIBRATION_MESH`; one thread per run; k_tot / k_l (sidewall, tread share) / k_cx in N/mm).
+Two layers leave the lateral 9 % high (session 9), so the levers were re-measured on three:
+session-9 set 271.9 / 221.1 (440, 481) / 272.2; lugs x1.5 288.1 / 233.2 (458, 518); under
+tread x2 293.1 / 218.1 (448, 438) and x0.5 249.9 / 231.1 (513, 426) / 244.8; tread base 12
+mm 299.6 / 213.8 (445, 417); bead tie 75 mm 277.8 / 250.4 (590, 471); flank stack x1.5
+276.7 / 229.1 (481, 490); friction 3 (no node sliding): k_l 232.4. The tread share follows
+the length of the contact more than the lugs' modulus (lugs x1.5: +8 %; a stiffer or
+thicker crown band shortens the patch from 19 to 16 contact nodes and lowers it), and on
+this mesh the bead tie is the strongest lateral lever (d ln k_l / d ln h 0.31 against 0.18
+with two layers; d ln k_tot / d ln h 0.05). Softening the under tread lowers the vertical
+(d ln k_tot / d ln x 0.12) and raises the flank share, the lugs give back the longitudinal.
+Combinations (tie, under tread, lugs on top of the session-9 set): 75 mm, x0.5, x1.3 267.7
+/ 270.7 (643, 501) / 283.6; 75 mm, x0.33, x1.5 259.8 / 265.0 / 271.6; 90 mm, x0.5, x1.3
+274.6 / 291.4 (769, 501) / 286.7; 85 mm, x0.5, x1.4 271.5 / 285.7 / 294.7; 90 mm, x0.5,
+x1.3 with a 7 mm tread base 268.8 / 285.2 (750, 488) / 293.2 (+7.5 / -6.5 / -2.9 %: all
+three within 10 % at once); the same with the under tread x0.4 264.5 / 274.4 / 279.6. The
+last but one is the shipped set, written by ``rigidring fe calibrate --mesh 84,26,3,3
+--parameters rim_flange_height_m,under_tread_modulus_scale,lug_rubber_modulus_scale --start
+rim_flange_height_m=0.09 --start under_tread_modulus_scale=6.5 --start
+lug_rubber_modulus_scale=1.3 --fixed carcass_crown_angle_deg=45 --fixed tread_base_m=0.007
+--fixed rim_width_m=0.2032 --fixed carcass_parent_modulus_scale=0.5 --fixed
+tread_rubber_modulus_scale=0.69 --fixed flank_carcass_thickness_scale=3 --tolerance 0.10
+--max-evaluations 1 --write`` (the search that found the start is the sequence above). What
+it assumes: the lower sidewall held rigid up to 90 mm above the bead seat (58 % of the
+section height; the tie stands in for the bead region's stiffness, which the membrane flank
+without bending stiffness lacks), the lugs at 0.90 of the printed lug card, the under tread
+at 4.5 times its printed card (G about 2.1 MPa instead of 0.47). Its figures on ``standard``
+with three layers are in the README.
+
 References
 ----------
 Sharifi, M. (2020). Modelling and validation of agricultural tire-terrain interaction. MASc
@@ -677,7 +708,10 @@ def _from_u(name: str, u: float) -> float:
 #: the sidewall compound within a factor 2 of its card; the tread compound (printed shear
 #: modulus 2 (C10 + C01) = 6.26 MPa, about three times a typical lug compound's 1.5-2.3 MPa
 #: at Shore A 60-70) from x0.25 (1.57 MPa) to x2, the lugs alone likewise; the under-tread
-#: card (G 0.47 MPa printed) from half up to the tread card's modulus (x13)
+#: card (G 0.47 MPa printed) from half up to the tread card's modulus (x13); the lower
+#: sidewall tied to the rim from 10 mm up to 100 mm above the bead seat (65 % of the 154 mm
+#: section height): the tie is the membrane flank's only stand-in for the stiffness of the
+#: bead region (bead bundle, filler, ply turn-ups, chafer), whose reach is not printed
 PARAMETER_BOUNDS = {"carcass_crown_angle_deg": (25.0, 45.0),
                     "carcass_cord_modulus_scale": (1 / 3, 3.0),
                     "carcass_parent_modulus_scale": (1 / 3, 3.0),
@@ -687,7 +721,7 @@ PARAMETER_BOUNDS = {"carcass_crown_angle_deg": (25.0, 45.0),
                     "lug_rubber_modulus_scale": (0.25, 2.0),
                     "sidewall_rubber_modulus_scale": (0.5, 2.0),
                     "under_tread_modulus_scale": (0.5, 13.0),
-                    "rim_flange_height_m": (0.010, 0.060),
+                    "rim_flange_height_m": (0.010, 0.100),
                     "tread_base_m": (0.006, 0.025),
                     "sidewall_rubber_m": (0.004, 0.020),
                     "rim_width_m": (0.1524, 0.2032)}

@@ -248,6 +248,8 @@ def test_fe_calibrate_cli_refuses_bad_symbols_and_parameters():
     assert main(["fe", "calibrate", "--fixed", "carcass_crown_angle_deg"]) == 2
     assert main(["fe", "calibrate", "--jacobian-mesh", "48,12"]) == 2
     assert main(["fe", "calibrate", "--jacobian-mesh", "4,12,2,2"]) == 2
+    assert main(["fe", "calibrate", "--mesh", "84,26"]) == 2
+    assert main(["fe", "calibrate", "--mesh", "medium"]) == 2
     assert main(["fe", "calibrate", "--max-step", "0"]) == 2
     assert main(["fe", "calibrate", "--start", "carcass_thickness_scale=9"]) == 2
 
