@@ -73,18 +73,24 @@ def _full_ghosts(x, lo, hi, wall_lo, wall_hi, reach):
     return out
 
 
+def _jittered_lattice(seed, dp, counts):
+    """Lattice of ``counts`` particles (spacing ``dp``, from the origin) jittered by 10 % of
+    the spacing, and the search radius 2 h + skin (h = 1.2 dp, skin 0.3 dp)."""
+    rng = np.random.default_rng(seed)
+    axes = [(np.arange(n) + 0.5) * dp for n in counts]
+    grid = np.meshgrid(*axes, indexing="ij")
+    x = np.column_stack([a.ravel() for a in grid])
+    x += rng.uniform(-0.1, 0.1, x.shape) * dp
+    return x, 2 * 1.2 * dp + 0.3 * dp
+
+
 def test_thin_box_mirrors_through_both_faces():
     """In a slab three spacings thin (h = 1.2 dp, reach 2.7 dp) the middle particles are
     near both side walls: every image of the full rule within the search radius of a soil
     particle is made, among them mirrors through the low and through the high face of the
     same particle (missing the far one made a 4-layer collapse slab's walls asymmetric)."""
-    rng = np.random.default_rng(5)
     dp = 0.01
-    reach = 2 * 1.2 * dp + 0.3 * dp
-    g = (np.arange(8) + 0.5) * dp
-    gx, gy, gz = np.meshgrid(g[:8], g[:3], g[:4], indexing="ij")
-    x = np.column_stack([gx.ravel(), gy.ravel(), gz.ravel()])
-    x += rng.uniform(-0.1, 0.1, x.shape) * dp
+    x, reach = _jittered_lattice(5, dp, (8, 3, 4))
     lo, hi = np.zeros(3), np.array([8 * dp, 3 * dp, 1.0])
     wall_lo = np.array([1, 1, 1], dtype=np.int64)
     wall_hi = np.array([1, 1, 0], dtype=np.int64)
@@ -107,13 +113,8 @@ def test_dropped_ghosts_are_never_listed():
     support 2 h. Checked on a jittered lattice in a box with five walls: the made ghosts are
     a subset of the full rule's, every dropped one is farther than ``reach`` from all soil
     particles (so in no neighbour row), and on the lattice about a third is dropped."""
-    rng = np.random.default_rng(3)
     dp = 0.04
-    reach = 2 * 1.2 * dp + 0.3 * dp
-    g1 = (np.arange(12) + 0.5) * dp
-    gx, gy, gz = np.meshgrid(g1[:10], g1[:8], g1[:6], indexing="ij")
-    x = np.column_stack([gx.ravel(), gy.ravel(), gz.ravel()])
-    x += rng.uniform(-0.1, 0.1, x.shape) * dp
+    x, reach = _jittered_lattice(3, dp, (10, 8, 6))
     lo = np.zeros(3)
     hi = np.array([10 * dp, 8 * dp, 1.0])
     wall_lo = np.array([1, 1, 1], dtype=np.int64)
