@@ -275,16 +275,20 @@ def test_presets_name_their_settings():
 
 def test_validation_and_calibration_share_one_rig_definition():
     """The coarse validation preset runs the tire rigs with exactly the calibration's default
-    settings (one RigSettings), and both build the same rig for each measured stiffness: the
+    settings (one RigSettings) on the calibration mesh, the mesh the shipped calibrated set
+    records it was fitted on, and both build the same rig for each measured stiffness: the
     lateral rig at 400 N (the Sec. 3.3 validation load, not the 1.5 kN of Sec. 6.3),
     displacement control, 5895 N, 193 kPa; the longitudinal rig at 1500 N, 5898 N. A
     settings dict round-trips (the fresh-process runner passes settings as JSON)."""
     from fe_backend.tire import calibrate as cal
-    from fe_backend.validation import ValidationSettings
+    from fe_backend.tire.model import CALIBRATED_PATH, calibrated_set
+    from fe_backend.validation import CALIBRATION_MESH, ValidationSettings
 
     st = PRESETS["coarse"]
     rs = st.rig_settings()
-    assert rs == cal.RigSettings() and rs.integration == "lugs"
+    assert rs == cal.RigSettings(mesh=CALIBRATION_MESH) and rs.integration == "lugs"
+    if CALIBRATED_PATH.is_file():
+        assert calibrated_set()["settings"]["mesh"] == CALIBRATION_MESH
     tg = cal.measured_targets()
     lat = cal.tangential_rig("k_l", tg["k_l"], rs)
     assert (lat.lateral_force_N, lat.load_N, lat.pressure_Pa, lat.control) == \
