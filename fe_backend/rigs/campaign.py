@@ -22,8 +22,9 @@ from __future__ import annotations
 from dataclasses import fields, replace
 from typing import Mapping
 
-__all__ = ["TIRES", "fe_tire", "tire_kwargs", "prepare", "masses", "vertical_stiffness", "rotational_step_release",
-           "translational_step_release", "camber_step_release", "drum_cleat"]
+__all__ = ["TIRES", "fe_tire", "tire_kwargs", "prepare", "masses", "vertical_stiffness",
+           "rotational_step_release", "translational_step_release", "camber_step_release",
+           "drum_cleat", "longitudinal_stiffness", "lateral_step_release"]
 
 #: campaign tire name -> HLFS-family FE tire builder
 TIRES = ("hlfs",)
@@ -231,6 +232,31 @@ def longitudinal_stiffness(task: Mapping):
     return _with_condition(out["record"], task)
 
 
+def _lateral_rig(task: Mapping):
+    from .lateral import LateralStiffnessRig
+
+    c = task["condition"]
+    return LateralStiffnessRig(pressure_Pa=float(c["pressure_Pa"]),
+                               load_N=float(c["load_N"]), threads=1,
+                               **_rig_kwargs(LateralStiffnessRig, task["rig"],
+                                             "lateral_step_release"))
+
+
+def lateral_step_release(task: Mapping):
+    """Lateral stiffness on rigid ground with release (:class:`fe_backend.rigs.
+    LateralStiffnessRig`, force control, the study's Sec. 6.3: press to the task's load at its
+    pressure, ramp a lateral spindle force, default 1500 N, hold, release and let the wheel
+    ring); record kind ``lateral_step_release`` (``force``, ``y``; rig entry ``mass_kg``: the
+    oscillating wheel), which ``identify`` turns into ``k_l`` and the free decay for
+    ``c_l``."""
+    r = _lateral_rig(task)
+    out = r.run(fe_tire(task["tire"], task["rig"]))
+    if not out["run"]["reached_load"]:
+        raise RuntimeError(f"lateral_step_release: the vertical load {r.load_N:g} N was not "
+                           "reached while pressing")
+    return _with_condition(out["record"], task)
+
+
 _PREPARE = {
     "vertical_stiffness": _vertical_rig,
     "rotational_step_release": lambda t: _belt_rig(t, "rotational", "rotational_step_release"),
@@ -239,6 +265,7 @@ _PREPARE = {
     "camber_step_release": lambda t: _belt_rig(t, "camber", "camber_step_release"),
     "drum_cleat": _drum_rig,
     "longitudinal_stiffness": _longitudinal_rig,
+    "lateral_step_release": _lateral_rig,
 }
 
 

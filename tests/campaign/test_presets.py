@@ -15,7 +15,8 @@ from rigidring.store import Store, code_fingerprint
 
 CODE = "test-" + code_fingerprint(("rigidring",))
 FE_KINDS = ["vertical_stiffness", "drum_cleat", "rotational_step_release",
-            "translational_step_release", "camber_step_release", "pressure_sinkage", "shear_box"]
+            "translational_step_release", "camber_step_release", "lateral_step_release",
+            "pressure_sinkage", "shear_box"]
 #: coupled tire-soil tests of each FE preset
 ROLLING = ["soil_vertical_stiffness", "rolling_resistance", "rolling_resistance_multipass"]
 TANGENTIAL = ["slip_sweep", "lateral_step_release_soil", "cornering_sweep"]

@@ -220,3 +220,16 @@ def test_quick_cornering_force_grows_with_slip_angle(quick):
     sig = [x for x in run["relaxation_length_m"] if x is not None]
     assert len(sig) == int((a > 0).sum())
     assert all(0 < x < run["distance_m"] for x in sig)
+
+
+def test_quick_lateral_release_on_rigid_ground_fills_k_l_and_c_l(quick):
+    """The lateral step release on rigid ground (1.5 kN at the spindle, Sec. 6.3): the
+    out-of-plane table holds k_l (positive, below the 600 kN/m of a stiff 220/70B16 tire; the
+    study's Table 6-12 has 288 kN/m here) and its free decay, lightly damped (0 < zeta_l <
+    0.3), with c_l = zeta_l c_c and c_c = 2 k_l / omega_n (the consistent variant)."""
+    out, _ = quick
+    op = _row(out / "tables" / "out_of_plane.csv")
+    k_l, zeta, omega = op["k_l_N_per_m"], op["zeta_l_1"], op["omega_n_l_rad_per_s"]
+    assert 10e3 < k_l < 600e3
+    assert 0.0 < zeta < 0.3
+    assert op["c_l_N_s_per_m"] == pytest.approx(zeta * 2 * k_l / omega, rel=1e-9)

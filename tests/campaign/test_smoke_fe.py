@@ -315,7 +315,8 @@ def test_smoke_campaign_through_a_dask_local_cluster_gives_identical_tables(smok
     ("fe_backend.rigs.campaign:camber_step_release", {"mesh": "coarse", "n_theta_1": 24},
      "rigid", "not both"),
     ("fe_backend.rigs.campaign:translational_step_release", {"mode": "camber"}, "rigid",
-     "'mode' is set by the test kind")])
+     "'mode' is set by the test kind"),
+    ("fe_backend.rigs.campaign:lateral_step_release", {"load_N": 1.0}, "rigid", "load_N")])
 def test_smoke_task_functions_name_a_bad_rig_key_or_soil(simulate, rig, soil, match):
     """A rig setting that is not a field of the rig (or has the wrong unit suffix), or a soil
     without an SPH card, is refused before anything is simulated, naming the key."""
