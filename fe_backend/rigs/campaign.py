@@ -197,26 +197,34 @@ def _drum_rig(task: Mapping):
                         threads=1, **_rig_kwargs(DrumCleatRig, task["rig"], "drum_cleat"))
 
 
+def _run_pressed(rig, task: Mapping, failure: str):
+    """Run ``rig`` on the task's tire; its record with the task's condition, or a
+    ``RuntimeError`` saying ``failure`` when the press did not reach the load."""
+    out = rig.run(fe_tire(task["tire"], task["rig"]))
+    if not out["run"]["reached_load"]:
+        raise RuntimeError(failure)
+    return _with_condition(out["record"], task)
+
+
 def drum_cleat(task: Mapping):
     """Drum-cleat test (:class:`fe_backend.rigs.DrumCleatRig`) at the task's load and
     pressure; record kind ``drum_cleat`` (spindle force for the first vertical mode)."""
+    load = float(task["condition"]["load_N"])
+    return _run_pressed(_drum_rig(task), task, f"drum_cleat: the drum force did not reach "
+                        f"{load:g} N while pressing")
+
+
+def _pressed_rig(cls, task: Mapping, kind: str):
+    """Rig ``cls`` of a ground test at the task's pressure and load, one thread."""
     c = task["condition"]
-    r = _drum_rig(task)
-    out = r.run(fe_tire(task["tire"], task["rig"]))
-    if not out["run"]["reached_load"]:
-        raise RuntimeError(f"drum_cleat: the drum force did not reach {c['load_N']:g} N while "
-                           "pressing")
-    return _with_condition(out["record"], task)
+    return cls(pressure_Pa=float(c["pressure_Pa"]), load_N=float(c["load_N"]), threads=1,
+               **_rig_kwargs(cls, task["rig"], kind))
 
 
 def _longitudinal_rig(task: Mapping):
     from .longitudinal import LongitudinalStiffnessRig
 
-    c = task["condition"]
-    return LongitudinalStiffnessRig(pressure_Pa=float(c["pressure_Pa"]),
-                                    load_N=float(c["load_N"]), threads=1,
-                                    **_rig_kwargs(LongitudinalStiffnessRig, task["rig"],
-                                                  "longitudinal_stiffness"))
+    return _pressed_rig(LongitudinalStiffnessRig, task, "longitudinal_stiffness")
 
 
 def longitudinal_stiffness(task: Mapping):
@@ -235,11 +243,7 @@ def longitudinal_stiffness(task: Mapping):
 def _lateral_rig(task: Mapping):
     from .lateral import LateralStiffnessRig
 
-    c = task["condition"]
-    return LateralStiffnessRig(pressure_Pa=float(c["pressure_Pa"]),
-                               load_N=float(c["load_N"]), threads=1,
-                               **_rig_kwargs(LateralStiffnessRig, task["rig"],
-                                             "lateral_step_release"))
+    return _pressed_rig(LateralStiffnessRig, task, "lateral_step_release")
 
 
 def lateral_step_release(task: Mapping):
@@ -250,11 +254,8 @@ def lateral_step_release(task: Mapping):
     oscillating wheel), which ``identify`` turns into ``k_l`` and the free decay for
     ``c_l``."""
     r = _lateral_rig(task)
-    out = r.run(fe_tire(task["tire"], task["rig"]))
-    if not out["run"]["reached_load"]:
-        raise RuntimeError(f"lateral_step_release: the vertical load {r.load_N:g} N was not "
-                           "reached while pressing")
-    return _with_condition(out["record"], task)
+    return _run_pressed(r, task, f"lateral_step_release: the vertical load {r.load_N:g} N "
+                        "was not reached while pressing")
 
 
 _PREPARE = {
