@@ -130,25 +130,34 @@ def _with_condition(record, task: Mapping):
     return replace(record, condition=cond)
 
 
+def _pressed_rig(cls, task: Mapping, kind: str):
+    """Rig ``cls`` of a ground test at the task's pressure and load, one thread."""
+    c = task["condition"]
+    return cls(pressure_Pa=float(c["pressure_Pa"]), load_N=float(c["load_N"]), threads=1,
+               **_rig_kwargs(cls, task["rig"], kind))
+
+
+def _run_pressed(rig, task: Mapping, failure: str):
+    """Run ``rig`` on the task's tire; its record with the task's condition, or a
+    ``RuntimeError`` saying ``failure`` when the press did not reach the load."""
+    out = rig.run(fe_tire(task["tire"], task["rig"]))
+    if not out["run"]["reached_load"]:
+        raise RuntimeError(failure)
+    return _with_condition(out["record"], task)
+
+
 def _vertical_rig(task: Mapping):
     from .vertical import VerticalStiffnessRig
 
-    c = task["condition"]
-    return VerticalStiffnessRig(pressure_Pa=float(c["pressure_Pa"]), load_N=float(c["load_N"]),
-                                threads=1, **_rig_kwargs(VerticalStiffnessRig, task["rig"],
-                                                         "vertical_stiffness"))
+    return _pressed_rig(VerticalStiffnessRig, task, "vertical_stiffness")
 
 
 def vertical_stiffness(task: Mapping):
     """Ramp-load vertical stiffness on rigid ground (:class:`fe_backend.rigs.VerticalStiffnessRig`)
     to the task's load at its pressure; record kind ``vertical_stiffness``."""
-    c = task["condition"]
-    r = _vertical_rig(task)
-    out = r.run(fe_tire(task["tire"], task["rig"]))
-    if not out["run"]["reached_load"]:
-        raise RuntimeError(f"vertical_stiffness: the ground force did not reach "
-                           f"{c['load_N']:g} N within max_press_s")
-    return _with_condition(out["record"], task)
+    load = float(task["condition"]["load_N"])
+    return _run_pressed(_vertical_rig(task), task, f"vertical_stiffness: the ground force did "
+                        f"not reach {load:g} N within max_press_s")
 
 
 def _belt_rig(task: Mapping, mode: str, kind: str):
@@ -192,18 +201,7 @@ def camber_step_release(task: Mapping):
 def _drum_rig(task: Mapping):
     from .drum import DrumCleatRig
 
-    c = task["condition"]
-    return DrumCleatRig(pressure_Pa=float(c["pressure_Pa"]), load_N=float(c["load_N"]),
-                        threads=1, **_rig_kwargs(DrumCleatRig, task["rig"], "drum_cleat"))
-
-
-def _run_pressed(rig, task: Mapping, failure: str):
-    """Run ``rig`` on the task's tire; its record with the task's condition, or a
-    ``RuntimeError`` saying ``failure`` when the press did not reach the load."""
-    out = rig.run(fe_tire(task["tire"], task["rig"]))
-    if not out["run"]["reached_load"]:
-        raise RuntimeError(failure)
-    return _with_condition(out["record"], task)
+    return _pressed_rig(DrumCleatRig, task, "drum_cleat")
 
 
 def drum_cleat(task: Mapping):
@@ -212,13 +210,6 @@ def drum_cleat(task: Mapping):
     load = float(task["condition"]["load_N"])
     return _run_pressed(_drum_rig(task), task, f"drum_cleat: the drum force did not reach "
                         f"{load:g} N while pressing")
-
-
-def _pressed_rig(cls, task: Mapping, kind: str):
-    """Rig ``cls`` of a ground test at the task's pressure and load, one thread."""
-    c = task["condition"]
-    return cls(pressure_Pa=float(c["pressure_Pa"]), load_N=float(c["load_N"]), threads=1,
-               **_rig_kwargs(cls, task["rig"], kind))
 
 
 def _longitudinal_rig(task: Mapping):
