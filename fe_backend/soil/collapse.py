@@ -261,6 +261,15 @@ def deposit_profile(x: np.ndarray, m: np.ndarray, density: float, spacing: float
     return edges, vol / (spacing * width)
 
 
+def _fronts(edges, thick, spacing, threshold):
+    """(connected, farthest) deposit fronts (m) of a profile (see :func:`front_position`)."""
+    full = thick >= threshold * spacing * (1.0 - 1e-9)
+    thin = np.nonzero(~full)[0]
+    connected = float(edges[int(thin[0]) if thin.size else full.shape[0]])
+    idx = np.nonzero(full)[0]
+    return connected, (float(edges[idx[-1] + 1]) if idx.size else 0.0)
+
+
 def front_position(x, m, density, spacing, width, threshold: float = 1.0,
                    connected: bool = True) -> float:
     """Far edge (m) of the deposit (see :func:`deposit_profile`): ``connected`` (default)
@@ -268,13 +277,7 @@ def front_position(x, m, density, spacing, width, threshold: float = 1.0,
     back wall (a clump that left the deposit, however thick, is not its front); else the
     far edge of the farthest such bin. 0 if the first bin is thinner."""
     edges, thick = deposit_profile(x, m, density, spacing, width)
-    full = thick >= threshold * spacing * (1.0 - 1e-9)
-    if connected:
-        thin = np.nonzero(~full)[0]
-        end = int(thin[0]) if thin.size else full.shape[0]
-        return float(edges[end])
-    idx = np.nonzero(full)[0]
-    return float(edges[idx[-1] + 1]) if idx.size else 0.0
+    return _fronts(edges, thick, spacing, threshold)[0 if connected else 1]
 
 
 @dataclass(frozen=True)
@@ -441,9 +444,9 @@ class ColumnCollapseRig:
                 raise FloatingPointError(f"column collapse (a = {self.aspect_ratio}) diverged "
                                          f"at t = {solver.t:.4f} s")
             ke_i = 0.5 * m * (v * v).sum(axis=1)
-            front = front_position(x, m, rho0, dp, width, self.front_threshold)
-            farthest.append(front_position(x, m, rho0, dp, width, self.front_threshold,
-                                           connected=False))
+            front, far = _fronts(*deposit_profile(x, m, rho0, dp, width), dp,
+                                 self.front_threshold)
+            farthest.append(far)
             ke = float(ke_i[x[:, 0] <= front + 2.0 * dp].sum())
             ts.append(solver.t)
             fronts.append(front)
