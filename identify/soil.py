@@ -6,7 +6,9 @@
   only ``k_eq = k_c / b + k_phi`` (N/m^(n+2)) and ``n`` are identifiable; two or more sizes
   separate ``k_c`` from ``k_phi``.
 * Mohr-Coulomb: ``tau_max = c + sigma tan(phi)`` from the peak shear stresses of shear-box
-  runs at several normal stresses.
+  runs at several normal stresses, or from their ultimate stresses
+  (:func:`ultimate_shear_stress`: the mean over the last part of the shear displacement, the
+  strength of a sand that shows no peak, read without the scatter of a stick-slip record).
 * Janosi and Hanamoto (1961): ``tau = tau_max (1 - exp(-j / K))``, ``K`` the shear
   deformation modulus (m) from a shear stress - shear displacement curve.
 
@@ -37,6 +39,8 @@ __all__ = [
     "bekker_fit",
     "mohr_coulomb_fit",
     "janosi_fit",
+    "UltimateShearStress",
+    "ultimate_shear_stress",
     "SingularFitError",
 ]
 
@@ -269,6 +273,52 @@ def mohr_coulomb_fit(sigma_Pa, tau_max_Pa) -> MohrCoulombResult:
         n_points=int(s.size),
         dof=int(s.size - 2),
     )
+
+
+@dataclass(frozen=True)
+class UltimateShearStress:
+    """Mean shear and normal stress (Pa) over the last part of a shear-box record, the shear
+    stress's standard deviation there (Pa) and the number of samples averaged."""
+
+    tau: float
+    sigma: float
+    tau_std: float
+    n_samples: int
+
+
+def ultimate_shear_stress(displacement_m, tau_Pa, sigma_Pa, *,
+                          from_fraction: float = 0.5) -> UltimateShearStress:
+    """Ultimate strength of one shear-box run: the mean shear stress ``tau_Pa`` and normal
+    stress ``sigma_Pa`` over the samples whose shear displacement is at least
+    ``from_fraction`` (1, in (0, 1)) of the largest one.
+
+    A loose sand (or a perfectly plastic soil with psi = 0) has no peak: its shear stress
+    rises to a plateau, and the plateau is its strength. The maximum of a record that
+    oscillates about the plateau (stick-slip of the sheared band) is the plateau plus the
+    oscillation; at low normal stress that excess reads as cohesion. Measured on the LETE
+    card of :mod:`fe_backend.soil.calibrate` (25 kPa, 20 mm spacing): peak 23.2 kPa, plateau
+    18.3 +- 2.2 kPa, Davis's closed form 17.9 kPa.
+
+    Raises
+    ------
+    IdentificationError
+        Arrays of different lengths, a fraction outside (0, 1), or no displacement.
+    """
+    d = _arr(displacement_m, "displacement_m")
+    t = _arr(tau_Pa, "tau_Pa")
+    s = _arr(sigma_Pa, "sigma_Pa")
+    if not d.size == t.size == s.size:
+        raise IdentificationError(f"ultimate_shear_stress: {d.size} displacements, {t.size} "
+                                  f"shear and {s.size} normal stresses; expected equal lengths")
+    if not 0.0 < from_fraction < 1.0:
+        raise IdentificationError(f"ultimate_shear_stress: from_fraction must be in (0, 1), got "
+                                  f"{from_fraction!r}")
+    if d.max() <= 0.0:
+        raise IdentificationError("ultimate_shear_stress: the record has no shear "
+                                  "displacement > 0 m")
+    sel = d >= from_fraction * d.max()
+    return UltimateShearStress(float(t[sel].mean()), float(s[sel].mean()),
+                               float(t[sel].std()), int(sel.sum()))
 
 
 @dataclass(frozen=True)

@@ -10,7 +10,11 @@ vary (with bounds), the targets and the virtual rigs that measure them:
 * ``sinkage`` points: sinkage (m) at a pressure (Pa) under a plate of a given radius;
 * ``mohr_coulomb``: cohesion and friction angle, or ``friction_angle`` alone, measured by
   :class:`~fe_backend.soil.rigs.ShearBoxRig` runs at several normal pressures (peak shear
-  stress against the normal stress on the split plane, :func:`identify.soil.mohr_coulomb_fit`).
+  stress against the normal stress on the split plane, :func:`identify.soil.mohr_coulomb_fit`;
+  with ``"strength": "ultimate"`` in the box settings the mean shear and normal stress over
+  the last half of the shear displacement instead, :func:`identify.soil.ultimate_shear_stress`:
+  a loose sand's strength is its plateau, and at low normal stress the peak of a record that
+  oscillates about it reads as cohesion: LETE card, 25 kPa, peak 23.2 kPa, plateau 18.3 kPa).
   With a compaction cap, let the box samples start consolidated under their normal load
   (``"preconsolidated": true``, the laboratory procedure): a sample set geostatic under its own
   weight consolidates against the plate's damping for longer than the rig waits and is sheared
@@ -30,7 +34,12 @@ compaction block (cap and elastic fields) is a Levenberg-Marquardt search with
 forward-difference Jacobians in bounded, optionally logarithmic, coordinates on the plate
 rig; last, the strength is corrected by the measured box error (a fixed-point iteration on
 the target, ``max_strength_iterations`` sets of box runs), and the final residuals are those
-of the final card. Every rig run is stored in a
+of the final card. The blocks aim the box at its target exactly; when the plate needs some of
+the strength tolerance (LETE sand: a Mohr-Coulomb soil with exactly the box strength, c 1.3 kPa
+and 31.1 deg, fails under the 150 mm plate near 200 kPa, while Bekker's curve still rises),
+``"fit": "joint"`` searches every free field, the card's own c and phi among them, against the
+plate rows and the box's c and phi errors at once (each over its tolerance; one evaluation is a
+plate run and a box set). Every rig run is stored in a
 cache folder under the SHA-256 of its card, rig settings and the source of the soil code
 (:func:`code_hash`: SPH kernels, solver, rigs, tools, cards), so an interrupted calibration
 resumes without rerunning anything, a finished one is reproduced from the cache, and a code
@@ -84,6 +93,12 @@ _FREE = {
     "friction_angle_deg": ("friction_angle", math.pi / 180.0, False),
 }
 _STRENGTH = ("cohesion", "friction_angle")
+#: what a shear-box run's strength is: its largest shear stress, or the mean over the last
+#: half of its shear displacement (:func:`identify.soil.ultimate_shear_stress`)
+BOX_STRENGTHS = ("peak", "ultimate")
+#: search modes: rig by rig in blocks (strength by closed form and box correction, then the
+#: plate), or every free field against every target at once
+FITS = ("sequential", "joint")
 
 _PLATE_KEYS = {"spacing_m": "spacing", "box_width_m": "box_width", "box_depth_m": "box_depth",
                "plate_speed_m_per_s": "plate_speed", "settle_time_s": "settle_time",
@@ -135,6 +150,8 @@ class CalibrationSpec:
     normal_pressures: tuple
     max_evaluations: int
     max_strength_iterations: int
+    box_strength: str = "peak"
+    fit: str = "sequential"
 
 
 def _num(obj, key, where, *, positive=False, default=None):
@@ -163,7 +180,7 @@ def _base_card(obj, where) -> SoilCard:
     _check_keys(obj, {"study_card", "friction_angle_deg", "dilatancy_angle_deg",
                       "negative_poisson", "target_poisson", "direct", "cap_pressure_Pa",
                       "cap_modulus_Pa", "cap_exponent_1", "cap_law", "cap_locking_strain_1",
-                      "cohesion_Pa", "yield_surface"}, where)
+                      "cohesion_Pa", "shear_modulus_Pa", "yield_surface"}, where)
     if "direct" in obj:
         card = SoilCard.from_dict(obj["direct"], where=f"{where}.direct")
     elif "study_card" in obj:
@@ -185,7 +202,8 @@ def _base_card(obj, where) -> SoilCard:
                                "'direct' (a card object with SI keys)")
     changes = {}
     for key, field in (("cap_pressure_Pa", "cap_pressure"), ("cap_modulus_Pa", "cap_modulus"),
-                       ("cap_exponent_1", "cap_exponent"), ("cohesion_Pa", "cohesion")):
+                       ("cap_exponent_1", "cap_exponent"), ("cohesion_Pa", "cohesion"),
+                       ("shear_modulus_Pa", "shear_modulus")):
         if key in obj:
             changes[field] = _num(obj, key, where)
     if "yield_surface" in obj:
@@ -219,8 +237,8 @@ def parse_spec(obj: dict, where: str = "spec") -> CalibrationSpec:
                         {"direct": {SoilCard.as_dict() keys}}; optional "cap_pressure_Pa",
                         "cap_modulus_Pa", "cap_law" ("power", "exponential" or
                         "dimaggio_sandler"), "cap_exponent_1" (m of the power law),
-                        "cap_locking_strain_1" (W of DiMaggio-Sandler), "cohesion_Pa"
-                        override the card ("cap_exponent_1" without "cap_law": the older
+                        "cap_locking_strain_1" (W of DiMaggio-Sandler), "cohesion_Pa",
+                        "shear_modulus_Pa" (the bulk modulus kept) override the card ("cap_exponent_1" without "cap_law": the older
                         encoding, 0 exponential, -W DiMaggio-Sandler);
                         "yield_surface": "drucker_prager" (default) or "mohr_coulomb"
         free            {"cap_modulus_Pa": [lo, hi], "cap_exponent_1": [lo, hi] (power law),
@@ -240,8 +258,14 @@ def parse_spec(obj: dict, where: str = "spec") -> CalibrationSpec:
         shear_box       {"normal_pressures_Pa": [...], plus ShearBoxRig settings spacing_m,
                         shear_speed_m_per_s, max_displacement_m, consolidation_time_s, ...,
                         "preconsolidated": true/false (start consolidated under the normal
-                        pressure; default false)}
-        max_evaluations           plate-rig runs of the compaction block (default 16)
+                        pressure; default false), "strength": "peak" (default) or
+                        "ultimate" (what a run's strength is, :data:`BOX_STRENGTHS`)}
+        fit             "sequential" (default: strength fields by the closed-form inverse of
+                        the box target and the box correction, the other fields on the
+                        plate) or "joint" (every free field against all targets at once,
+                        the card's own c and phi as the start; see :func:`calibrate`)
+        max_evaluations           plate-rig runs of the compaction block, or evaluations
+                                  (plate and box) of the joint fit (default 16)
         max_strength_iterations   box corrections of the strength block (default 3)
 
     Raises
@@ -251,7 +275,8 @@ def parse_spec(obj: dict, where: str = "spec") -> CalibrationSpec:
         key path.
     """
     _check_keys(obj, {"name", "card", "free", "targets", "plate", "shear_box",
-                      "max_evaluations", "max_strength_iterations", "description"}, where)
+                      "max_evaluations", "max_strength_iterations", "description", "fit"},
+                where)
     card = _base_card(obj.get("card", {}), f"{where}.card")
     free = []
     free_obj = obj.get("free", {})
@@ -337,6 +362,13 @@ def parse_spec(obj: dict, where: str = "spec") -> CalibrationSpec:
     box = dict(obj.get("shear_box", {}))
     pressures = box.pop("normal_pressures_Pa", [50e3, 100e3, 200e3])
     pre = box.pop("preconsolidated", None)
+    box_strength = box.pop("strength", "peak")
+    if box_strength not in BOX_STRENGTHS:
+        raise CalibrationError(f"{where}.shear_box.strength: expected one of "
+                               f"{list(BOX_STRENGTHS)}, got {box_strength!r}")
+    fit = obj.get("fit", "sequential")
+    if fit not in FITS:
+        raise CalibrationError(f"{where}.fit: expected one of {list(FITS)}, got {fit!r}")
     _check_keys(box, _BOX_KEYS, f"{where}.shear_box")
     box_rig = {_BOX_KEYS[k]: _num(box, k, f"{where}.shear_box", positive=k != "ramp_time_s")
                for k in box}
@@ -359,7 +391,7 @@ def parse_spec(obj: dict, where: str = "spec") -> CalibrationSpec:
             raise CalibrationError(f"{where}.{key}: expected an integer >= 0, got {val!r}")
     return CalibrationSpec(str(obj.get("name", card.name)), card, tuple(free), bekker,
                            tuple(points), strength, plate_rig, box_rig,
-                           tuple(float(p) for p in pressures), me, ms)
+                           tuple(float(p) for p in pressures), me, ms, box_strength, fit)
 
 
 # ---- rigs with a cache --------------------------------------------------------------------
@@ -459,19 +491,28 @@ class RigRunner:
         """Peak shear stress and the normal stress on the split plane of one box run."""
         from .rigs import ShearBoxRig
 
+        from identify.soil import ultimate_shear_stress
+
         settings = {"normal_pressure": pressure, "ramp_time": None, **rig}
 
         def run():
             rec = ShearBoxRig(card, **settings).run()
             tau = rec.columns["shear_stress"]
+            sigma = rec.columns["split_normal_stress"]
+            disp = rec.columns["shear_displacement"]
             k = int(np.argmax(tau))
+            ult = ultimate_shear_stress(disp, tau, sigma)
             return {"peak_shear_stress_Pa": float(tau[k]),
-                    "split_normal_stress_Pa": float(rec.columns["split_normal_stress"][k]),
-                    "peak_displacement_m": float(rec.columns["shear_displacement"][k]),
+                    "split_normal_stress_Pa": float(sigma[k]),
+                    "peak_displacement_m": float(disp[k]),
                     "peak_at_end": bool(k == tau.size - 1),
+                    "ultimate_shear_stress_Pa": ult.tau,
+                    "ultimate_normal_stress_Pa": ult.sigma,
+                    "ultimate_shear_stress_std_Pa": ult.tau_std,
                     "consolidation_settlement_m": rec.rig["consolidation_settlement_m"],
                     "consolidation_time_s": rec.rig["consolidation_time_used_s"]}
-        return self._cached("shear", card, settings, run)
+        # "summary" in the key: runs cached before the ultimate stress was kept are not reused
+        return self._cached("shear", card, {**settings, "summary": "peak_ultimate"}, run)
 
 
 # ---- residuals ----------------------------------------------------------------------------
@@ -524,13 +565,16 @@ def plate_residuals(spec: CalibrationSpec, runner: RigRunner, card: SoilCard) ->
 
 
 def box_measurement(spec: CalibrationSpec, runner: RigRunner, card: SoilCard) -> dict:
-    """Mohr-Coulomb fit of the box peaks: {c_Pa, phi_deg, runs: [...]}."""
+    """Mohr-Coulomb fit of the box strengths (``spec.box_strength``: the peaks, or the
+    ultimate stresses with their normal stresses): {c_Pa, phi_deg, strength, runs: [...]}."""
     from identify.soil import mohr_coulomb_fit
 
     runs = [runner.shear(card, p, spec.box_rig) for p in spec.normal_pressures]
-    fit = mohr_coulomb_fit([r["split_normal_stress_Pa"] for r in runs],
-                           [r["peak_shear_stress_Pa"] for r in runs])
-    return {"c_Pa": fit.c, "phi_deg": math.degrees(fit.phi),
+    tau, sigma = {"peak": ("peak_shear_stress_Pa", "split_normal_stress_Pa"),
+                  "ultimate": ("ultimate_shear_stress_Pa", "ultimate_normal_stress_Pa")
+                  }[spec.box_strength]
+    fit = mohr_coulomb_fit([r[sigma] for r in runs], [r[tau] for r in runs])
+    return {"c_Pa": fit.c, "phi_deg": math.degrees(fit.phi), "strength": spec.box_strength,
             "runs": [{"normal_pressure_Pa": p, **r} for p, r in zip(spec.normal_pressures, runs)]}
 
 
@@ -644,19 +688,58 @@ def _strength_block(spec, runner, card, evaluations, log):
     return card
 
 
-def _plate_block(spec, runner, card, evaluations, log):
-    params = [p for p in spec.free if p.name not in _strength_fields(spec)]
-    if not params or not _plate_jobs(spec):
-        return card
-
+def _unit_coordinates(params, card):
+    """Start point of a search in the unit box of ``params`` and the map back to values
+    (the start is kept exactly: no round trip through the unit coordinates)."""
     start = np.array([min(max(p.to_unit(getattr(card, p.name)), 0.0), 1.0) for p in params])
     start_values = [getattr(card, p.name) for p in params]
 
     def values_at(u):
-        # the start is kept exactly (no round trip through the unit coordinates)
         if np.array_equal(u, start):
             return start_values
         return [p.from_unit(x) for p, x in zip(params, u)]
+    return start, values_at
+
+
+def _levenberg_marquardt(resid, u0, budget, good=0.5):
+    """Minimise |r(u)|^2 over the unit box [0, 1]^k (Marquardt 1963): forward-difference
+    Jacobians (step 0.03, backwards at the upper bound), a damped Gauss-Newton step clipped
+    to the box, accepted only if it lowers the cost. Stops after ``budget`` evaluations of
+    ``resid``, once every |r| <= ``good``, or when no step improves; returns the best u."""
+    u = u0.copy()
+    r = resid(u)
+    lam, h = 1e-2, 0.03
+    used = 1
+    while used < budget and np.abs(r).max() > good:
+        jac = np.empty((r.size, u.size))
+        for k in range(u.size):
+            du = h if u[k] + h <= 1.0 else -h
+            e = u.copy()
+            e[k] += du
+            jac[:, k] = (resid(e) - r) / du
+            used += 1
+        improved = False
+        while used < budget:
+            a = jac.T @ jac
+            step = np.linalg.solve(a + lam * np.diag(np.diag(a) + 1e-12), -jac.T @ r)
+            un = np.clip(u + step, 0.0, 1.0)
+            rn = resid(un)
+            used += 1
+            if rn @ rn < r @ r:
+                u, r, lam = un, rn, max(lam / 10.0, 1e-6)
+                improved = True
+                break
+            lam *= 10.0
+        if not improved:
+            break
+    return u
+
+
+def _plate_block(spec, runner, card, evaluations, log):
+    params = [p for p in spec.free if p.name not in _strength_fields(spec)]
+    if not params or not _plate_jobs(spec):
+        return card
+    start, values_at = _unit_coordinates(params, card)
 
     def resid(u):
         values = values_at(u)
@@ -672,32 +755,47 @@ def _plate_block(spec, runner, card, evaluations, log):
                 + f" -> worst |error| / tolerance {np.abs(r).max():.3f}")
         return r
 
-    u = start.copy()
-    r = resid(u)
-    lam, h = 1e-2, 0.03
-    used = 1
-    while used < spec.max_evaluations and np.abs(r).max() > 0.5:
-        jac = np.empty((r.size, u.size))
-        for k in range(u.size):
-            du = h if u[k] + h <= 1.0 else -h
-            e = u.copy()
-            e[k] += du
-            jac[:, k] = (resid(e) - r) / du
-            used += 1
-        improved = False
-        while used < spec.max_evaluations:
-            a = jac.T @ jac
-            step = np.linalg.solve(a + lam * np.diag(np.diag(a) + 1e-12), -jac.T @ r)
-            un = np.clip(u + step, 0.0, 1.0)
-            rn = resid(un)
-            used += 1
-            if rn @ rn < r @ r:
-                u, r, lam = un, rn, max(lam / 10.0, 1e-6)
-                improved = True
-                break
-            lam *= 10.0
-        if not improved:
-            break
+    u = _levenberg_marquardt(resid, start, spec.max_evaluations)
+    return _with(card, params, values_at(u))
+
+
+def _box_rows(spec, meas) -> list:
+    """Box errors over their tolerances: friction angle, and cohesion if targeted."""
+    st = spec.strength
+    rows = [(math.radians(meas["phi_deg"]) - st["phi"]) / st["tol_phi"]]
+    if st["c"] is not None:
+        rows.append((meas["c_Pa"] - st["c"]) / st["tol_c"])
+    return rows
+
+
+def _joint_block(spec, runner, card, evaluations, log):
+    """Every free field (strength fields included, as the card's own c and phi) against
+    every target at once: the residual holds the plate rows and the box's c and phi errors,
+    each over its tolerance, and one evaluation runs the plate and the box."""
+    params = list(spec.free)
+    if not params:
+        return card
+    start, values_at = _unit_coordinates(params, card)
+
+    def resid(u):
+        values = values_at(u)
+        c = _with(card, params, values)
+        r = [row["error_rel"] / row["tolerance_rel"] for row in plate_residuals(spec, runner, c)]
+        box = {}
+        if spec.strength is not None:
+            meas = box_measurement(spec, runner, c)
+            r += _box_rows(spec, meas)
+            box = {"box_phi_deg": meas["phi_deg"], "box_c_Pa": meas["c_Pa"]}
+        r = np.array(r)
+        evaluations.append({"block": "joint", **{p.name: v for p, v in zip(params, values)},
+                            **box, "cost": float(r @ r),
+                            "worst_error_over_tolerance_1": float(np.abs(r).max())})
+        if log:
+            log("joint: " + ", ".join(f"{p.name} {v:.6g}" for p, v in zip(params, values))
+                + f" -> worst |error| / tolerance {np.abs(r).max():.3f}")
+        return r
+
+    u = _levenberg_marquardt(resid, start, spec.max_evaluations)
     return _with(card, params, values_at(u))
 
 
@@ -722,10 +820,13 @@ def calibrate(spec: CalibrationSpec | dict, cache_dir=None, log=None) -> Calibra
     runner = RigRunner(cache_dir)
     evaluations: list = []
     card = dataclasses.replace(spec.card, name=spec.name)
-    if spec.strength is not None and _strength_free(spec):
-        card = _strength_set(spec, card, spec.strength["c"], spec.strength["phi"])
-    card = _plate_block(spec, runner, card, evaluations, log)
-    card = _strength_block(spec, runner, card, evaluations, log)
+    if spec.fit == "joint":
+        card = _joint_block(spec, runner, card, evaluations, log)
+    else:
+        if spec.strength is not None and _strength_free(spec):
+            card = _strength_set(spec, card, spec.strength["c"], spec.strength["phi"])
+        card = _plate_block(spec, runner, card, evaluations, log)
+        card = _strength_block(spec, runner, card, evaluations, log)
     residuals = plate_residuals(spec, runner, card) if _plate_jobs(spec) else []
     ok = all(abs(r["error_rel"]) <= r["tolerance_rel"] for r in residuals)
     strength = None
@@ -733,6 +834,7 @@ def calibrate(spec: CalibrationSpec | dict, cache_dir=None, log=None) -> Calibra
         meas = box_measurement(spec, runner, card)
         st = spec.strength
         strength = {"box_c_Pa": meas["c_Pa"], "box_phi_deg": meas["phi_deg"],
+                    "box_strength": meas["strength"],
                     "want_phi_deg": math.degrees(st["phi"]), "want_c_Pa": st["c"],
                     "error_phi_deg": meas["phi_deg"] - math.degrees(st["phi"]),
                     "error_c_Pa": meas["c_Pa"] - st["c"] if st["c"] is not None else None,

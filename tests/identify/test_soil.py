@@ -95,3 +95,31 @@ def test_soil_refuses_bad_input():
         bekker_fit([(0.1, [0.0, 0.01], [0.0, 1e3])])
     with pytest.raises(IdentificationError, match="2 or more normal stresses"):
         mohr_coulomb_fit([1e3, 1e3, 1e3], [1e3, 2e3, 3e3])
+
+
+def test_ultimate_shear_stress_reads_the_plateau_not_the_overshoot():
+    """A shear record that overshoots early (peak 23 kPa at 2 mm) and then oscillates about a
+    plateau of 18 kPa (amplitude 2 kPa, several periods over the last half): the ultimate
+    stress is the plateau within the oscillation's averaging error (under 1 %), the normal
+    stress its mean there, the standard deviation the oscillation's amplitude / sqrt(2); the
+    peak would read 5 kPa high. Bad input is refused naming the argument."""
+    from identify.soil import ultimate_shear_stress
+
+    d = np.linspace(0.0, 0.016, 3201)
+    plateau = 18e3 * (1.0 - np.exp(-d / 5e-4))
+    overshoot = 5e3 * np.exp(-((d - 0.002) / 7e-4) ** 2)
+    wiggle = 2e3 * np.sin(2 * np.pi * d / 2.5e-3) * (d > 0.004)
+    tau = plateau + overshoot + wiggle
+    sigma = 26e3 + 0.5e3 * np.sin(2 * np.pi * d / 3e-3)
+    u = ultimate_shear_stress(d, tau, sigma)
+    assert tau.max() > 22.5e3
+    assert u.tau == pytest.approx(18e3, rel=0.01)
+    assert u.sigma == pytest.approx(26e3, rel=0.01)
+    assert u.tau_std == pytest.approx(2e3 / math.sqrt(2), rel=0.05)
+    assert u.n_samples == 1601
+    with pytest.raises(IdentificationError, match="equal lengths"):
+        ultimate_shear_stress(d[:-1], tau, sigma)
+    with pytest.raises(IdentificationError, match="from_fraction"):
+        ultimate_shear_stress(d, tau, sigma, from_fraction=1.0)
+    with pytest.raises(IdentificationError, match="displacement"):
+        ultimate_shear_stress(np.zeros(4), tau[:4], sigma[:4])

@@ -2,6 +2,7 @@
 (recovers a known cap modulus), the resumable cache, and (slow) the shipped cards against the
 acceptance tolerances of issue #5."""
 
+import dataclasses
 import json
 import math
 
@@ -135,6 +136,8 @@ def test_spec_named_cap_law_and_the_older_encoding():
      "normal_pressures_Pa"),
     (lambda s: s["card"].update(study_card="peat"), "study_card"),
     (lambda s: s["shear_box"].update(preconsolidated="yes"), "preconsolidated"),
+    (lambda s: s["shear_box"].update(strength="median"), r"shear_box.strength.*ultimate"),
+    (lambda s: s.update(fit="global"), r"spec.fit.*joint"),
 ])
 def test_bad_specs_are_refused_naming_the_key(edit, match):
     spec = {"card": {"study_card": "lete_sand", "friction_angle_deg": 31.1,
@@ -214,35 +217,48 @@ def test_shipped_clayey_loam_card_box_friction_angle():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="LETE sand on the Mohr-Coulomb card (box strength 1.3 kPa, "
-                   "31.1 deg by the closed form): the coarse plate's limit pressure with the cap "
-                   "is below 200 kPa (rows 180-200 kPa +45 %, +126 %) and the lower rows are "
-                   "too stiff (-54 % at 20 kPa); the box reads 29.1 deg, c 5.4 kPa")
 def test_shipped_lete_sand_card_meets_the_acceptance():
     """Issue #5 acceptance, LETE sand: Bekker curve (n 0.79, k_c 102 kN/m^(n+1), k_phi
     5301 kN/m^(n+2), 150 mm plate) within 5 % in sinkage from 20 to 200 kPa, and the box
-    c within 1 kPa of 1.3 kPa and phi within 1 deg of 31.1 deg. Shipped card (Mohr-Coulomb,
-    c 1.63 kPa, phi 37.1 deg, cap H 6.15 MPa, m 0.8, G 7 MPa; plate at 0.1 m/s after the slow
-    start): sinkage errors -54, -48, -41, -28, +11, +9, +13, +13, +45, +126 % at 20..200 kPa;
-    box peaks 19.96, 32.30, 60.82 kPa at 24.7, 50.8, 98.8 kPa (closed form 16.2, 31.9, 60.9:
-    the lowest pressure reads 3.8 kPa high) -> phi 29.1 deg, c 5.4 kPa. The shipped card
-    before (Drucker-Prager, effective c 14.2 kPa): -68 % .. +78 %, box 27.4 deg, c 15.9 kPa."""
+    c within 1 kPa of 1.3 kPa and phi within 1 deg of 31.1 deg; both beat the study (its c
+    25.65 kPa, +24.35 kPa; its curve 4.69 % off on a line of best fit, not per pressure).
+    The shipped card (joint fit, Mohr-Coulomb, phi 38.56 deg, c 1.90 kPa, psi 0;
+    DiMaggio-Sandler cap p_c0 1 kPa, H 3.05 MPa, W 0.00414; K 17 MPa, G 5.06 MPa), rerun
+    through the preset's rigs without a cache (25 mm bed, 800 mm quarter box, 0.1 m/s after
+    the slow start; box 20 mm spacing, preconsolidated at 25, 50, 100 kPa, ultimate
+    strength), one thread: sinkage errors -4.27, -0.52, +1.22, +2.45, +2.86, +1.33, +0.03,
+    +0.21, -1.19, -0.66 % at 20..200 kPa; box c 2.06 kPa (+0.76), phi 31.42 deg (+0.32).
+    The rerun reproduces the stored residuals to 1e-9 (the rigs are deterministic on one
+    thread)."""
     rows = _rerun_plate("lete_sand")
     meas = _rerun_box("lete_sand")
     assert all(abs(r["error_rel"]) <= 0.05 for r in rows), rows
     assert abs(meas["phi_deg"] - 31.1) <= 1.0, meas
     assert abs(meas["c_Pa"] - 1.3e3) <= 1e3, meas
+    assert abs(meas["c_Pa"] - 1.3e3) < 25.65e3 - 1.3e3
+    shipped = _shipped("lete_sand")
+    for got, want in zip(rows, shipped["residuals"]):
+        assert got["sinkage_m"] == pytest.approx(want["sinkage_m"], rel=1e-9)
+    assert meas["c_Pa"] == pytest.approx(shipped["strength"]["box_c_Pa"], rel=1e-9)
 
 
-def test_shipped_lete_sand_card_has_the_published_box_strength():
-    """The shipped LETE card is a Mohr-Coulomb card whose closed-form box strength (Davis
-    1968, psi = 0: tan(phi_ds) = sin(phi), c_ds = c cos(phi)) is the published c = 1.3 kPa,
-    phi = 31.1 deg, to 1e-9."""
+def test_shipped_lete_sand_card_uses_only_the_box_tolerance():
+    """The shipped LETE card (joint fit) is a Mohr-Coulomb card with the DiMaggio-Sandler cap
+    whose closed-form box strength (Davis 1968, psi = 0: tan(phi_ds) = sin(phi), c_ds =
+    c cos(phi)) lies within the box tolerances of the published c = 1.3 kPa, phi = 31.1 deg:
+    the plate takes part of the tolerance, not another soil. Its stored residuals (rig runs
+    at calibration, one thread) are all within tolerance, the box read at its ultimate
+    strength."""
     card = load_calibrated_card("lete_sand")
-    assert card.yield_surface == "mohr_coulomb" and card.has_cap
+    assert card.yield_surface == "mohr_coulomb" and card.cap_law == "dimaggio_sandler"
     c_ds, phi_ds = box_strength(card)
-    assert c_ds == pytest.approx(1.3e3, rel=1e-9)
-    assert math.degrees(phi_ds) == pytest.approx(31.1, rel=1e-9)
+    assert abs(c_ds - 1.3e3) <= 1e3 and abs(math.degrees(phi_ds) - 31.1) <= 1.0
+    data = _shipped("lete_sand")
+    assert len(data["residuals"]) == 10 and data["within_tolerance"]
+    assert all(abs(r["error_rel"]) <= r["tolerance_rel"] == 0.05 for r in data["residuals"])
+    st = data["strength"]
+    assert st["box_strength"] == "ultimate"
+    assert abs(st["error_phi_deg"]) <= 1.0 and abs(st["error_c_Pa"]) <= 1e3
 
 
 def test_shipped_clayey_loam_card_loads_with_its_residuals():
@@ -257,3 +273,74 @@ def test_shipped_clayey_loam_card_loads_with_its_residuals():
     (row,) = data["residuals"]
     assert row["pressure_Pa"] == 80e3 and abs(row["error_rel"]) <= 0.05
     assert abs(data["strength"]["error_phi_deg"]) <= 1.0 and data["within_tolerance"]
+
+
+class _ModelRunner:
+    """Stands in for the rigs with closed forms: the box measures Davis's psi = 0 strength of
+    the Mohr-Coulomb card (tan(phi_ds) = sin(phi), c_ds = c cos(phi)) as its ultimate
+    stress, with a peak 3 kPa above it; the plate follows LETE's Bekker curve exactly only
+    at the cap modulus H0 = 1 MPa and the card angle PHI_PLATE: its exponent is
+    n (1 + 0.1 (phi - PHI_PLATE) / 1 deg) and its sinkage scales as (H0 / H)^0.6 at 100 kPa.
+    PHI_PLATE is 1.4 deg above the card angle of the exact box strength (37.1 deg), which the
+    box reads as +0.6 deg: inside its tolerance."""
+
+    PHI_PLATE = 38.5
+
+    def __init__(self):
+        self.runs = 0
+        self.hits = 0
+
+    def plate(self, card, radius, max_pressure, rig):
+        import numpy as np
+
+        self.runs += 1
+        k, n = 102e3 / 0.15 + 5301e3, 0.79
+        n_eff = n * (1.0 + 0.1 * (math.degrees(card.friction_angle) - self.PHI_PLATE))
+        z100 = (100e3 / k) ** (1.0 / n) * (1e6 / card.cap_modulus) ** 0.6
+        p = np.linspace(0.0, 1.2 * max_pressure, 2401)
+        return {"sinkage_m": (z100 * (p / 100e3) ** (1.0 / n_eff)).tolist(),
+                "pressure_Pa": p.tolist()}
+
+    def shear(self, card, pressure, rig):
+        c_ds, phi_ds = box_strength(card)
+        tau = c_ds + pressure * math.tan(phi_ds)
+        return {"peak_shear_stress_Pa": tau + 3e3, "split_normal_stress_Pa": pressure,
+                "ultimate_shear_stress_Pa": tau, "ultimate_normal_stress_Pa": pressure}
+
+
+def _lete_model_spec(fit):
+    spec = load_preset("lete_sand")
+    spec = {**spec, "fit": fit, "max_evaluations": 40,
+            "free": {"cap_modulus_Pa": [3e5, 3e6], "friction_angle_deg": [34.0, 44.0],
+                     "cohesion_Pa": [0.0, 5000.0]}}
+    if fit == "sequential":  # the card's strength is then the box target, inverted
+        spec["card"] = {**spec["card"], "friction_angle_deg": 31.1, "cohesion_Pa": 1300.0}
+    spec["card"] = {**spec["card"], "cap_modulus_Pa": 2e6}
+    return parse_spec(spec)
+
+
+def test_joint_fit_meets_a_plate_that_needs_part_of_the_box_tolerance(monkeypatch):
+    """On closed-form rigs (:class:`_ModelRunner`) whose plate meets Bekker only 1.4 deg above
+    the card angle of the exact box strength: the sequential fit (box aimed exactly, then the
+    plate) leaves plate rows out of tolerance (the curve's exponent is wrong at 37.1 deg, and
+    the cap modulus cannot fix a shape); the joint fit (cap, phi, c against the ten plate rows
+    and the box's c and phi) meets every row and the box within tolerance. The box reads the
+    ultimate stresses (the model's peaks 3 kPa higher would fail the cohesion)."""
+    import fe_backend.soil.calibrate as cal
+
+    monkeypatch.setattr(cal, "RigRunner", lambda cache_dir=None: _ModelRunner())
+    seq = cal.calibrate(_lete_model_spec("sequential"))
+    assert not seq.converged
+    assert max(abs(r["error_rel"]) for r in seq.residuals) > 0.05
+    assert math.degrees(seq.card.friction_angle) == pytest.approx(37.1, abs=0.05)
+    joint = cal.calibrate(_lete_model_spec("joint"))
+    assert joint.converged, joint.as_dict()
+    assert max(abs(r["error_rel"]) for r in joint.residuals) <= 0.05
+    st = joint.strength
+    assert st["box_strength"] == "ultimate"
+    assert abs(st["error_phi_deg"]) <= 1.0 and abs(st["error_c_Pa"]) <= 1e3
+    assert math.degrees(joint.card.friction_angle) > 37.5
+    assert {e["block"] for e in joint.evaluations} == {"joint"}
+    peak = dataclasses.replace(_lete_model_spec("joint"), box_strength="peak")
+    assert cal.box_measurement(peak, _ModelRunner(), joint.card)["c_Pa"] == pytest.approx(
+        st["box_c_Pa"] + 3e3, rel=1e-9)
