@@ -735,6 +735,17 @@ def _levenberg_marquardt(resid, u0, budget, good=0.5):
     return u
 
 
+def _record(evaluations, log, block, params, values, r, extra=None):
+    """Append one evaluation (its values, cost and worst error over tolerance) and log it."""
+    worst = float(np.abs(r).max())
+    evaluations.append({"block": block, **{p.name: v for p, v in zip(params, values)},
+                        **(extra or {}), "cost": float(r @ r),
+                        "worst_error_over_tolerance_1": worst})
+    if log:
+        log(f"{block}: " + ", ".join(f"{p.name} {v:.6g}" for p, v in zip(params, values))
+            + f" -> worst |error| / tolerance {worst:.3f}")
+
+
 def _plate_block(spec, runner, card, evaluations, log):
     params = [p for p in spec.free if p.name not in _strength_fields(spec)]
     if not params or not _plate_jobs(spec):
@@ -746,13 +757,7 @@ def _plate_block(spec, runner, card, evaluations, log):
         c = _with(card, params, values)
         rows = plate_residuals(spec, runner, c)
         r = np.array([row["error_rel"] / row["tolerance_rel"] for row in rows])
-        evaluations.append({"block": "compaction",
-                            **{p.name: v for p, v in zip(params, values)},
-                            "cost": float(r @ r),
-                            "worst_error_over_tolerance_1": float(np.abs(r).max())})
-        if log:
-            log("compaction: " + ", ".join(f"{p.name} {v:.6g}" for p, v in zip(params, values))
-                + f" -> worst |error| / tolerance {np.abs(r).max():.3f}")
+        _record(evaluations, log, "compaction", params, values, r)
         return r
 
     u = _levenberg_marquardt(resid, start, spec.max_evaluations)
@@ -787,12 +792,7 @@ def _joint_block(spec, runner, card, evaluations, log):
             r += _box_rows(spec, meas)
             box = {"box_phi_deg": meas["phi_deg"], "box_c_Pa": meas["c_Pa"]}
         r = np.array(r)
-        evaluations.append({"block": "joint", **{p.name: v for p, v in zip(params, values)},
-                            **box, "cost": float(r @ r),
-                            "worst_error_over_tolerance_1": float(np.abs(r).max())})
-        if log:
-            log("joint: " + ", ".join(f"{p.name} {v:.6g}" for p, v in zip(params, values))
-                + f" -> worst |error| / tolerance {np.abs(r).max():.3f}")
+        _record(evaluations, log, "joint", params, values, r, box)
         return r
 
     u = _levenberg_marquardt(resid, start, spec.max_evaluations)
