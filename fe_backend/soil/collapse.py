@@ -78,6 +78,22 @@ of the connected deposit. Mohr-Coulomb instead of the plane-strain Drucker-Prage
 0.88, 0.94, 0.61 (the cone's plane-strain match with psi = 0 is the Mohr-Coulomb angle
 asin(3 alpha_phi) = 28.7 deg for phi = 30 deg).
 
+Resolution study (25 Dec 2026 UTC, one thread, ``ColumnCollapseRig`` with the sweep's spacings
+divided by 1, 1.5, 2): run-out / Lube 0.97 / 1.07 / 1.08 (a = 0.5), 1.13 / 1.22 / 1.33 (a = 1),
+0.83 / 1.23 / 1.28 (a = 1.5), 0.81 / 0.98 / 1.00 (a = 3), 1.00 / 1.14 / 1.20 (a = 4). The
+front converges from below (a = 0.5 and 3 within 2 % between the two finer spacings; a = 1
+still +9 %), towards run-outs 20-35 % longer than Lube's at a = 1, 1.5 and 4: this card
+(phi 30 deg by the plane-strain cone, 28.7 deg in Mohr-Coulomb terms, floor phi_b 30 deg,
+rate-independent) is more mobile than Lube's sands, and the coarse sweep's agreement at
+a = 4 was under-resolution. Part of the resolution dependence is Monaghan's viscosity
+(stress ~ alpha rho c h |grad v|, Reynolds number U H / (alpha c h / 10) about 70 here):
+alpha 0.02 instead of 0.1 moves a = 1 at the base spacing as far as halving the spacing
+does (volume quantiles: the 98 % of the deposit volume behind x reads 1.21 L0 with alpha
+0.02, 1.07 / 1.15 / 1.20 L0 with alpha 0.1 at the three spacings). A volume quantile
+converges sooner than the thickness front (a = 3: 4.09 L0 at both finer spacings) but is
+not a front: at a = 0.5 most of the column does not move, and its 98 % quantile lies at
+0.44 L0 where the front is at 0.65 L0.
+
 Figures measured before 24 Dec 2026 (0.90, 1.04, 1.15, 1.06, 1.15 of Lube's, farthest full
 bin) came from an asymmetric slab: before the per-face mirror reach of c0319d7 a particle
 2.5 spacings from one side wall of the 4-layer slab (reach 2.7 spacings) was mirrored

@@ -156,7 +156,8 @@ def test_runout_sweep_follows_lube_2005_within_25_percent(sweep_rows):
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="issue #5 acceptance not met yet: measured run-out / "
                    "Lube = 0.97, 1.13, 0.83, 0.81, 1.00 at a = 0.5, 1, 1.5, 3, 4 (dp = L0/24 "
-                   "... L0/10), 1.07, 1.22, 1.23, 0.98, 1.14 at 1.5 times finer spacings")
+                   "... L0/10), 1.07, 1.22, 1.23, 0.98, 1.14 at 1.5 and 1.08, 1.33, 1.28, "
+                   "1.00, 1.20 at 2 times finer spacings (too mobile at a = 1-1.5 and 4)")
 def test_runout_sweep_agrees_with_lube_2005_within_10_percent(sweep_rows):
     """The acceptance: (L_inf - L0) / L0 within 10 % of Lube et al. (2005) at every a."""
     for r in sweep_rows:
