@@ -91,9 +91,9 @@ def register(sub) -> None:
         "Mohr-Coulomb c, phi (or phi alone). The spec format is documented in "
         "fe_backend.soil.calibrate.parse_spec; presets: clayey_loam (48 mm at 80 kPa, "
         "phi 30.51 deg), lete_sand (n 0.79, k_c 102 kN/m^(n+1), k_phi 5301 kN/m^(n+2) "
-        "over 0-200 kPa and box c 1.3 kPa, phi 31.1 deg, on the Mohr-Coulomb yield surface: "
-        "a plane-strain Drucker-Prager cone with that box strength is too weak in triaxial "
-        "compression to carry 200 kPa under the plate). Output: the card, the residual per target, the "
+        "over 0-200 kPa and box c 1.3 kPa, phi 31.1 deg at the box's ultimate strength, on "
+        "the Mohr-Coulomb yield surface, fitted jointly: a card with exactly the box strength "
+        "fails under the plate near 200 kPa). Output: the card, the residual per target, the "
         "evaluations. Rig runs are cached in --cache, so an interrupted run resumes.")
     src = k.add_mutually_exclusive_group(required=True)
     src.add_argument("--target", metavar="FILE.json",
@@ -106,7 +106,8 @@ def register(sub) -> None:
                    "run's key hashes its card, rig settings and the soil code (SPH kernels, "
                    "solver, rigs, cards), so runs made before a code change are not reused")
     k.add_argument("--max-evaluations", type=int, default=None, metavar="N",
-                   help="override the spec's plate-rig budget of the compaction block")
+                   help="override the spec's budget: plate-rig runs of the compaction block, "
+                   "or evaluations (plate and box) of a joint fit")
     k.add_argument("--write-card", metavar="FILE.json", default=None,
                    help="write the result (card, residuals, evaluations) to this JSON file")
     k.add_argument("--json", action="store_true", help="print the result as JSON")
