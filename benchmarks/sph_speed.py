@@ -35,7 +35,11 @@ PySPH 1.0b2 needs NumPy < 2, so it lives in its own venv (the recipe is in the m
 when it is missing). Measured 2026-12-24 (idle 2-core machine, ``--steps 200 --vs-pysph
 --pysph-python VENV/bin/python``): ours 73.2 M pair interactions/s (1.90 M particle-steps/s,
 38.5 neighbours), PySPH impact3d 6.83 M (36 962 particles, 173 neighbours, 0.94 s per step):
-``ratio_vs_pysph`` 10.7.
+``ratio_vs_pysph`` 10.7. The same machine on 24-25 Dec 2026 (idle, ``--steps 100``): 2.24 M
+particle-steps/s at 2 threads, 1.18 M at 1 (22:17 UTC); two hours later 1.58-1.78 M and
+1.0-1.03 M, and with ``--steps 200 --vs-pysph`` 1.77 M (68.3 M pairs/s) against PySPH's
+7.24 M pairs/s: ``ratio_vs_pysph`` 9.4. The host's speed drifts by 20 % on one thread, so
+the 2 M goal holds on a fast hour only.
 """
 
 from __future__ import annotations
